@@ -1,7 +1,11 @@
 """Global stiffness and mass matrices (scipy.sparse), assembled from the vectorised element matrices.
 
 Element matrices come in basic; each grid's block is turned into its displacement system CD
-(u_basic = Tᵀ u_cd, T with the CD axes as rows), then all are scattered in one COO → CSR sum.
+(u_basic = Tᵀ u_cd, T with the CD axes as rows). Assembly works on 6x6 grid blocks: the blocks of all
+elements are sorted by (row grid, column grid) and summed with one ``np.add.reduceat``, which gives a
+block-sparse (BSR) matrix directly; shell mass, a translational pattern the same in x, y and z and in
+every displacement system, is summed as a grid-by-grid scalar matrix and expanded by a Kronecker
+product. Scalar elements (CELAS, CMASS, GENEL) are added DOF by DOF.
 """
 
 from __future__ import annotations
@@ -15,72 +19,118 @@ from aerotailor.structure.beam import beam_matrices
 from aerotailor.structure.model import Shells, StructuralModel
 from aerotailor.structure.shell import shell_matrices
 
-CHUNK = 20_000  # elements per batch: bounds the memory of the (chunk, 24, 24) element arrays
+CHUNK = 2_000  # shells per batch: keeps the (chunk, 24, 24) temporaries small enough to stay in cache
+TRANSLATIONS = np.diag([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
 
 
-def element_dofs(model: StructuralModel, nodes: np.ndarray) -> np.ndarray:
-    """Global DOF numbers (ne, 6 k) of elements with k grids each."""
-    offsets = model.points.dof_offset[nodes]  # (ne, k)
-    return (offsets[:, :, None] + np.arange(6)).reshape(len(nodes), -1)
-
-
-def to_displacement_systems(model: StructuralModel, nodes: np.ndarray, matrices: np.ndarray) -> np.ndarray:
-    """Λᵀ A Λ with Λ = blockdiag(T_gᵀ) over the element's grids (translations and rotations)."""
+def to_displacement_systems(model: StructuralModel, nodes: np.ndarray, blocks: np.ndarray) -> np.ndarray:
+    """Grid blocks (ne, k, k, 6, 6) in basic → Λ_aᵀ A_ab Λ_b in the grids' CD (Λ = diag(Tᵀ, Tᵀ))."""
     axes = model.points.cd_axes[nodes]  # (ne, k, 3, 3)
     general = ~np.all(np.abs(axes - np.eye(3)) < 1e-15, axis=(1, 2, 3))
     if not np.any(general):
-        return matrices
-    out = matrices.copy()
+        return blocks
     sel = np.where(general)[0]
-    k = nodes.shape[1]
-    lam = np.zeros((len(sel), 6 * k, 6 * k))
-    for node in range(k):
-        for part in range(2):
-            start = 6 * node + 3 * part
-            lam[:, start:start + 3, start:start + 3] = np.swapaxes(axes[sel, node], 1, 2)
-    out[sel] = np.swapaxes(lam, 1, 2) @ matrices[sel] @ lam
+    lam = np.zeros((len(sel), nodes.shape[1], 6, 6))
+    lam[:, :, :3, :3] = np.swapaxes(axes[sel], 2, 3)
+    lam[:, :, 3:, 3:] = lam[:, :, :3, :3]
+    out = blocks.copy()
+    out[sel] = np.swapaxes(lam, 2, 3)[:, :, None] @ blocks[sel] @ lam[:, None, :]
     return out
 
 
-def _scatter(dofs: np.ndarray, matrices: np.ndarray, rows: list, cols: list, vals: list) -> None:
-    n = dofs.shape[1]
-    rows.append(np.repeat(dofs, n, axis=1).ravel())
-    cols.append(np.tile(dofs, (1, n)).ravel())
-    vals.append(matrices.reshape(len(dofs), -1).ravel())
+def grid_blocks(matrices: np.ndarray) -> np.ndarray:
+    """(ne, 6k, 6k) element matrices → (ne, k, k, 6, 6) grid blocks."""
+    ne, size = matrices.shape[:2]
+    k = size // 6
+    return matrices.reshape(ne, k, 6, k, 6).transpose(0, 1, 3, 2, 4)
+
+
+class BlockAssembler:
+    """Collects 6x6 blocks between grids and sums them into a sparse matrix over all DOFs."""
+
+    def __init__(self, model: StructuralModel) -> None:
+        self.model = model
+        self.rows: list[np.ndarray] = []
+        self.cols: list[np.ndarray] = []
+        self.blocks: list[np.ndarray] = []
+
+    def add(self, nodes: np.ndarray, blocks: np.ndarray) -> None:
+        """Element blocks (ne, k, k, 6, 6) in basic between the grids ``nodes`` (ne, k)."""
+        blocks = to_displacement_systems(self.model, nodes, blocks)
+        k = nodes.shape[1]
+        self.rows.append(np.repeat(nodes, k, axis=1).ravel())
+        self.cols.append(np.tile(nodes, (1, k)).ravel())
+        self.blocks.append(blocks.reshape(-1, 36))
+
+    def matrix(self) -> sp.csr_matrix:
+        points = self.model.points
+        n_points = len(points.ids)
+        if not self.rows:
+            return sp.csr_matrix((points.n_dof, points.n_dof))
+        keys = np.concatenate(self.rows) * n_points + np.concatenate(self.cols)
+        order = np.argsort(keys)
+        keys = keys[order]
+        starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
+        # sum the blocks of each (row, column) pair: a 0/1 sparse matrix times all blocks (n_blocks, 36)
+        summing = sp.csr_matrix((np.ones(len(keys)), order, np.r_[starts, len(keys)]),
+                                shape=(len(starts), len(keys)))
+        data = (summing @ np.concatenate(self.blocks)).reshape(-1, 6, 6)
+        unique = keys[starts]
+        row, col = unique // n_points, unique % n_points
+        indptr = np.searchsorted(row, np.arange(n_points + 1))
+        full = sp.bsr_matrix((data, col, indptr), shape=(6 * n_points, 6 * n_points)).tocsr()
+        return select_point_dofs(points, full)
+
+
+def select_point_dofs(points, matrix: sp.spmatrix) -> sp.csr_matrix:
+    """A matrix over 6 DOF per point → over the points' real DOFs (a SPOINT keeps its first)."""
+    if not np.any(points.is_scalar):
+        return sp.csr_matrix(matrix)
+    keep = (6 * np.arange(len(points.ids)))[:, None] + np.arange(6)
+    keep = keep[(np.arange(6) < points.n_dof_per_point[:, None])]
+    return sp.csr_matrix(matrix)[keep][:, keep]
 
 
 def assemble(model: StructuralModel, incompatible_modes: bool = True) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """K and M over all DOFs (before constraints); M includes PARAM,WTMASS."""
     n = model.points.n_dof
+    n_points = len(model.points.ids)
     xyz = model.points.xyz
-    k_parts: tuple[list, list, list] = ([], [], [])
-    m_parts: tuple[list, list, list] = ([], [], [])
+    stiffness_blocks, mass_blocks = BlockAssembler(model), BlockAssembler(model)
     shells = model.shells
+    pattern_rows, pattern_cols, pattern_vals = [], [], []
     for start in range(0, len(shells.ids), CHUNK):
         sel = slice(start, start + CHUNK)
         part = shell_subset(shells, sel)
-        k, m, _ = shell_matrices(part, xyz, model.coupled_mass, incompatible_modes)
-        dofs = element_dofs(model, part.nodes)
-        _scatter(dofs, to_displacement_systems(model, part.nodes, k), *k_parts)
-        _scatter(dofs, to_displacement_systems(model, part.nodes, m), *m_parts)
+        k, node_mass, _ = shell_matrices(part, xyz, model.coupled_mass, incompatible_modes)
+        stiffness_blocks.add(part.nodes, grid_blocks(k))
+        pattern_rows.append(np.repeat(part.nodes, 4, axis=1).ravel())
+        pattern_cols.append(np.tile(part.nodes, (1, 4)).ravel())
+        pattern_vals.append(node_mass.ravel())
     beams = model.beams
     if len(beams.ids):
         k, m = beam_matrices(beams, xyz, model.coupled_mass)
-        dofs = element_dofs(model, beams.nodes)
-        _scatter(dofs, to_displacement_systems(model, beams.nodes, k), *k_parts)
-        _scatter(dofs, to_displacement_systems(model, beams.nodes, m), *m_parts)
+        stiffness_blocks.add(beams.nodes, grid_blocks(k))
+        mass_blocks.add(beams.nodes, grid_blocks(m))
     masses = model.masses
     if len(masses.ids):
-        nodes = masses.node[:, None]
-        _scatter(element_dofs(model, nodes), to_displacement_systems(model, nodes, masses.matrix), *m_parts)
-    _scalar_pairs(masses.scalar_dofs, masses.scalar_values, *m_parts)
+        mass_blocks.add(masses.node[:, None], masses.matrix[:, None, None])
+    k_scalar, m_scalar = ([], [], []), ([], [], [])
+    _scalar_pairs(masses.scalar_dofs, masses.scalar_values, *m_scalar)
     springs = model.springs
-    _scalar_pairs(springs.dofs, springs.stiffness, *k_parts)
+    _scalar_pairs(springs.dofs, springs.stiffness, *k_scalar)
     for dofs, matrix in zip(springs.genel_dofs, springs.genel_matrices, strict=True):
-        _scatter(dofs[None], matrix[None], *k_parts)
-    stiffness = _coo(k_parts, n)
-    mass = _coo(m_parts, n) * model.wtmass
-    return stiffness, mass
+        k_scalar[0].append(np.repeat(dofs, len(dofs)))
+        k_scalar[1].append(np.tile(dofs, len(dofs)))
+        k_scalar[2].append(matrix.ravel())
+    stiffness = stiffness_blocks.matrix() + _coo(k_scalar, n)
+    mass = mass_blocks.matrix() + _coo(m_scalar, n)
+    if pattern_rows:
+        pattern = sp.coo_matrix((np.concatenate(pattern_vals), (np.concatenate(pattern_rows),
+                                                                np.concatenate(pattern_cols))),
+                                shape=(n_points, n_points)).tocsr()
+        mass = mass + select_point_dofs(model.points, sp.kron(pattern, TRANSLATIONS, format="csr"))
+    return stiffness.tocsr(), (mass * model.wtmass).tocsr()
 
 
 def _scalar_pairs(pairs: np.ndarray, values: np.ndarray, rows: list, cols: list, vals: list) -> None:
@@ -96,8 +146,7 @@ def _coo(parts: tuple[list, list, list], n: int) -> sp.csr_matrix:
     rows, cols, vals = parts
     if not rows:
         return sp.csr_matrix((n, n))
-    matrix = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-    return matrix.tocsr()
+    return sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
 
 
 def shell_subset(shells: Shells, sel: slice | np.ndarray) -> Shells:

@@ -1,6 +1,7 @@
 """Free-free (or constrained) normal modes: K φ = ω² M φ on the free set, mass-normalised (φᵀ M φ = 1),
 ascending, sign-fixed (largest component positive). Shift-invert about a negative shift σ so that the
-singular K of a free-free structure factorises; dense LAPACK for small systems.
+singular K of a free-free structure factorises; dense LAPACK for small systems, block Lanczos on a sparse
+factorisation (:mod:`aerotailor.structure.eigensolver`) for large ones.
 """
 
 from __future__ import annotations
@@ -10,20 +11,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
-from aerotailor.errors import InputError
 from aerotailor.structure.assembly import assemble
 from aerotailor.structure.constraints import Reduction, reduce
+from aerotailor.structure.eigensolver import EigenError, block_lanczos, factorize
 from aerotailor.structure.model import StructuralModel
 
 DENSE_LIMIT = 2500  # free DOFs up to which the dense solver is used
 ZERO_HZ = 0.05  # modes below this count as rigid-body or mechanism modes
 SHIFT_HZ = 0.5  # shift-invert about σ = −(2π · SHIFT_HZ)²
-
-
-class EigenError(InputError):
-    """The eigen solution failed (not converged, singular shifted matrix, too few modes)."""
 
 
 @dataclass
@@ -70,21 +66,8 @@ def solve_eigen(k_ff: sp.spmatrix, m_ff: sp.spmatrix, n_modes: int, source: str 
         vectors = la.solve_triangular(chol.T, y[:, order], lower=False)
         vectors /= np.sqrt(np.einsum("im,im->m", vectors, m_ff @ vectors))
         return sigma + 1.0 / mu[order], vectors
-    shifted = (k_ff - sigma * m_ff).tocsc()
-    try:
-        factor = spla.splu(shifted)
-    except RuntimeError as exc:
-        raise EigenError(f"{source}: K − σM is singular at σ = {sigma:.4g} ({exc}): a mechanism without mass?") \
-            from None
-    op = spla.LinearOperator(shifted.shape, matvec=factor.solve, dtype=float)
-    try:
-        values, vectors = spla.eigsh(k_ff, k=n_modes, M=m_ff, sigma=sigma, which="LM", OPinv=op,
-                                     tol=1e-10, maxiter=5000)
-    except spla.ArpackNoConvergence as exc:
-        raise EigenError(f"{source}: the eigen solution did not converge ({len(exc.eigenvalues)} of {n_modes} "
-                         "modes); ask for fewer modes") from None
-    order = np.argsort(values)
-    return values[order], vectors[:, order]
+    solve = factorize((k_ff - sigma * m_ff).tocsr(), source, sigma)
+    return block_lanczos(solve, m_ff, n_modes, sigma, source)
 
 
 def normal_modes(model: StructuralModel, n_modes: int | None = None, incompatible_modes: bool = True) -> Modes:

@@ -108,64 +108,70 @@ def _jacobian(local: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> np.ndarra
 
 def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np.ndarray,
                    coupled_mass: bool, incompatible_modes: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Element stiffness and mass (ne, 24, 24) in the element system; without the incompatible modes
-    the stiffness is linear in the constitutive matrices (used for design sensitivities)."""
+    """Element stiffness (ne, 24, 24) in the element system and the nodal mass pattern (ne, 4, 4)
+    (mass between the translations of node pairs, the same in x, y and z). Without the incompatible
+    modes the stiffness is linear in the constitutive matrices (used for design sensitivities).
+
+    All strain rows of the element, 6 membrane-bending + 2 shear + 1 drilling at each of the 4 Gauss
+    points, are stacked into one B (ne, 36, 24) and K = Bᵀ (W B) is a single batched product, W holding
+    the weighted constitutive blocks.
+    """
     ne = len(local)
-    stiffness = np.zeros((ne, 24, 24))
-    mass = np.zeros((ne, 24, 24))
     # incompatible modes: evaluated with the centre Jacobian (Taylor's QM6 correction)
     _, dxi0, deta0 = shape(0.0, 0.0)
     j0 = _jacobian(local, dxi0, deta0)
     det0 = np.linalg.det(j0)
     j0inv = np.linalg.inv(j0)
-    k_cc = np.zeros((ne, 4, 4))
-    k_qc = np.zeros((ne, 24, 4))
     shear_tying = _mitc4_tying(local)
     ratio = shells.thickness_ratio
     t_mean = ratio.mean(axis=1)
-    is_quad = ~shells.is_tria
     a66 = abd[:, 2, 2]
-    for xi in GAUSS:
-        for eta in GAUSS:
-            n, dxi, deta = shape(xi, eta)
-            jac = _jacobian(local, dxi, deta)
-            det = np.linalg.det(jac)
-            jinv = np.linalg.inv(jac)
-            dndx = jinv[:, 0, :, None] * dxi + jinv[:, 1, :, None] * deta  # (ne, 2, 4): rows ∂/∂x, ∂/∂y
-            dx, dy = dndx[:, 0], dndx[:, 1]
-            b = np.zeros((ne, 6, 24))
-            b[:, 0, 0::6] = dx
-            b[:, 1, 1::6] = dy
-            b[:, 2, 0::6] = dy
-            b[:, 2, 1::6] = dx
-            b[:, 3, 4::6] = dx
-            b[:, 4, 3::6] = -dy
-            b[:, 5, 4::6] = dy
-            b[:, 5, 3::6] = -dx
-            # PSHELL corner thicknesses: membrane with the thickness at the Gauss point, the rest with the mean
-            t = ratio @ n
-            scale_mat = np.empty((ne, 6, 6))
-            scale_mat[:, :3, :3] = t[:, None, None]
-            scale_mat[:, :3, 3:] = (t * t_mean)[:, None, None]
-            scale_mat[:, 3:, :3] = (t * t_mean)[:, None, None]
-            scale_mat[:, 3:, 3:] = (t_mean**3)[:, None, None]
-            c = abd * scale_mat
-            stiffness += _triple(b, c, b) * det[:, None, None]
-            # MITC4 transverse shear: covariant strains interpolated from the tying points, then Cartesian
-            b_cov = np.zeros((ne, 2, 24))
-            b_cov[:, 0] = 0.5 * (1 - eta) * shear_tying[0] + 0.5 * (1 + eta) * shear_tying[2]
-            b_cov[:, 1] = 0.5 * (1 - xi) * shear_tying[3] + 0.5 * (1 + xi) * shear_tying[1]
-            b_s = jinv @ b_cov
-            h = shear * t_mean[:, None, None]
-            stiffness += _triple(b_s, h, b_s) * det[:, None, None]
-            # drilling penalty
-            b_d = np.zeros((ne, 24))
-            b_d[:, 5::6] = n
-            b_d[:, 1::6] -= 0.5 * dx
-            b_d[:, 0::6] += 0.5 * dy
-            gamma = DRILL_FACTOR * (a66 * t + abd[:, 5, 5] * t_mean**3 / np.maximum(det * 4.0, 1e-300))
-            stiffness += b_d[:, :, None] * b_d[:, None, :] * (gamma * det)[:, None, None]
-            # incompatible membrane modes 1-ξ², 1-η² for u and v: α = [a_u1, a_u2, a_v1, a_v2]
+    strain = np.zeros((ne, 36, 24))  # rows: 4 x (6 membrane-bending), 4 x (2 shear), 4 x (1 drilling)
+    weighted = np.zeros((ne, 36, 24))  # W B, row by row
+    inc_rows = np.zeros((ne, 24, 4))  # C B_inc det0 per Gauss point, against the membrane-bending rows
+    k_cc = np.zeros((ne, 4, 4))
+    node_mass = np.zeros((ne, 4, 4))
+    h = shear * t_mean[:, None, None]
+    for g, (xi, eta) in enumerate((xi, eta) for xi in GAUSS for eta in GAUSS):
+        n, dxi, deta = shape(xi, eta)
+        jac = _jacobian(local, dxi, deta)
+        det = np.linalg.det(jac)
+        jinv = np.linalg.inv(jac)
+        dndx = jinv[:, 0, :, None] * dxi + jinv[:, 1, :, None] * deta  # (ne, 2, 4): rows ∂/∂x, ∂/∂y
+        dx, dy = dndx[:, 0], dndx[:, 1]
+        b = strain[:, 6 * g:6 * g + 6]
+        b[:, 0, 0::6] = dx
+        b[:, 1, 1::6] = dy
+        b[:, 2, 0::6] = dy
+        b[:, 2, 1::6] = dx
+        b[:, 3, 4::6] = dx
+        b[:, 4, 3::6] = -dy
+        b[:, 5, 4::6] = dy
+        b[:, 5, 3::6] = -dx
+        # PSHELL corner thicknesses: membrane with the thickness at the Gauss point, the rest with the mean
+        t = ratio @ n
+        scale = np.empty((ne, 6, 6))
+        scale[:, :3, :3] = t[:, None, None]
+        scale[:, :3, 3:] = (t * t_mean)[:, None, None]
+        scale[:, 3:, :3] = (t * t_mean)[:, None, None]
+        scale[:, 3:, 3:] = (t_mean**3)[:, None, None]
+        c = abd * scale
+        weighted[:, 6 * g:6 * g + 6] = (c * det[:, None, None]) @ b
+        # MITC4 transverse shear: covariant strains interpolated from the tying points, then Cartesian
+        b_cov = 0.5 * np.stack([(1 - eta) * shear_tying[0] + (1 + eta) * shear_tying[2],
+                                (1 - xi) * shear_tying[3] + (1 + xi) * shear_tying[1]], axis=1)
+        b_s = jinv @ b_cov
+        strain[:, 24 + 2 * g:26 + 2 * g] = b_s
+        weighted[:, 24 + 2 * g:26 + 2 * g] = (h * det[:, None, None]) @ b_s
+        # drilling penalty
+        b_d = strain[:, 32 + g]
+        b_d[:, 5::6] = n
+        b_d[:, 1::6] -= 0.5 * dx
+        b_d[:, 0::6] += 0.5 * dy
+        gamma = DRILL_FACTOR * (a66 * t + abd[:, 5, 5] * t_mean**3 / np.maximum(det * 4.0, 1e-300))
+        weighted[:, 32 + g] = b_d * (gamma * det)[:, None]
+        if incompatible_modes:
+            # modes 1-ξ², 1-η² for u and v: α = [a_u1, a_u2, a_v1, a_v2]; B_inc scaled by det0/det
             d_inc = np.array([-2 * xi, 0.0]), np.array([0.0, -2 * eta])  # ∂/∂ξ, ∂/∂η of the two modes
             gx = j0inv[:, 0, 0, None] * d_inc[0] + j0inv[:, 0, 1, None] * d_inc[1]
             gy = j0inv[:, 1, 0, None] * d_inc[0] + j0inv[:, 1, 1, None] * d_inc[1]
@@ -174,25 +180,33 @@ def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np
             b_inc[:, 1, 2:4] = gy
             b_inc[:, 2, 0:2] = gy
             b_inc[:, 2, 2:4] = gx
-            weight = (det0 * det0 / det)[:, None, None]  # B_inc scaled by det0/det, integrated with det
-            k_cc += _triple(b_inc, c, b_inc) * weight
-            k_qc += _triple(b, c, b_inc) * det0[:, None, None]
-            # mass: translational, consistent
-            m_area = (shells.mass_per_area * t_mean + shells.nsm) * det
-            nn = np.einsum("i,j->ij", n, n)
-            for k in range(3):
-                mass[:, k::6, k::6] += m_area[:, None, None] * nn
+            c_inc = c @ b_inc
+            k_cc += np.swapaxes(b_inc, 1, 2) @ c_inc * (det0 * det0 / det)[:, None, None]
+            inc_rows[:, 6 * g:6 * g + 6] = c_inc * det0[:, None, None]
+        # translational mass, consistent
+        node_mass += ((shells.mass_per_area * t_mean + shells.nsm) * det)[:, None, None] * np.outer(n, n)
+    transposed = np.swapaxes(strain, 1, 2)
+    stiffness = transposed @ weighted
     # condense the incompatible modes (quadrilaterals only)
-    if incompatible_modes and np.any(is_quad):
-        q = np.where(is_quad)[0]
-        correction = k_qc[q] @ np.linalg.solve(k_cc[q], np.swapaxes(k_qc[q], 1, 2))
-        stiffness[q] -= correction
+    quads = np.where(~shells.is_tria)[0] if incompatible_modes else np.zeros(0, dtype=np.int64)
+    if len(quads):
+        k_qc = transposed[quads, :, :24] @ inc_rows[quads]
+        stiffness[quads] -= k_qc @ np.linalg.solve(k_cc[quads], np.swapaxes(k_qc, 1, 2))
     if not coupled_mass:
-        lumped = mass.sum(axis=2)
-        mass = np.zeros_like(mass)
-        idx = np.arange(24)
-        mass[:, idx, idx] = lumped
-    return stiffness, mass
+        lumped = node_mass.sum(axis=2)
+        node_mass = np.zeros_like(node_mass)
+        node_mass[:, np.arange(4), np.arange(4)] = lumped
+    return stiffness, node_mass
+
+
+def rotate_blocks(matrices: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """Rᵀ A R with R = blockdiag(frame, ..., frame) (ne, 3k, 3k), done 3x3 block by block."""
+    ne, size = matrices.shape[:2]
+    k = size // 3
+    blocks = matrices.reshape(ne, k, 3, k, 3)
+    right = blocks @ frames[:, None, None]  # A R: every 3x3 block times the frame
+    left = np.swapaxes(frames, 1, 2)[:, None, None] @ np.swapaxes(right, 2, 3).reshape(ne, k, k, 3, 3)
+    return left.reshape(ne, k, k, 3, 3).transpose(0, 1, 3, 2, 4).reshape(ne, size, size)
 
 
 def _mitc4_tying(local: np.ndarray) -> list[np.ndarray]:
@@ -213,15 +227,11 @@ def _mitc4_tying(local: np.ndarray) -> list[np.ndarray]:
 
 def shell_matrices(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool,
                    incompatible_modes: bool = True) -> tuple[np.ndarray, ...]:
-    """Element stiffness and mass (ne, 24, 24) in basic, with the element frames (ne, 3, 3)."""
+    """Element stiffness (ne, 24, 24) in basic, the nodal translational mass pattern (ne, 4, 4; the same
+    in every system) and the element frames (ne, 3, 3)."""
     xyz = xyz_basic[shells.nodes]
     frames, local = element_frames(xyz)
     phi = material_angle(shells, frames, xyz)
     abd, shear = constitutive_in_element_axes(shells, phi)
-    k_local, m_local = local_matrices(shells, local, abd, shear, coupled_mass, incompatible_modes)
-    rot = np.zeros((len(frames), 24, 24))
-    for block in range(8):
-        rot[:, 3 * block:3 * block + 3, 3 * block:3 * block + 3] = frames
-    k = _triple(rot, k_local, rot)
-    m = _triple(rot, m_local, rot)
-    return k, m, frames
+    k_local, node_mass = local_matrices(shells, local, abd, shear, coupled_mass, incompatible_modes)
+    return rotate_blocks(k_local, frames), node_mass, frames

@@ -1,0 +1,149 @@
+"""Shift-invert block Lanczos for the lowest eigenpairs of K x = λ M x (K, M symmetric, M semi-definite).
+
+With the shift σ < 0 the matrix K − σM is positive definite even for a free-free K, and the operator
+T = (K − σM)⁻¹ M is self-adjoint in the M inner product with eigenvalues θ = 1 / (λ − σ): the lowest λ
+are the largest θ. A block Krylov basis V (Vᵀ M V = I) of T is built with full (two-pass block
+Gram-Schmidt) reorthogonalisation, so that every step solves p right-hand sides at once (one sweep
+through the factor for all of them, Level-3 BLAS); the projected matrix H = Vᵀ M T V gives the Ritz
+pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖ with B_j the last subdiagonal block
+(Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC Nastran's EIGRL).
+When the basis reaches its size limit the best p Ritz vectors restart it.
+
+The factorisation is PARDISO (Intel MKL, through pypardiso, symmetric positive definite) where it is
+installed, SuperLU otherwise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from aerotailor.errors import InputError
+
+try:  # PARDISO from Intel MKL (x86-64 wheels); SuperLU is the portable fallback
+    import pypardiso
+    from pypardiso.pardiso_wrapper import PyPardisoError
+except ImportError:  # pragma: no cover - depends on the platform
+    pypardiso = None
+
+
+class EigenError(InputError):
+    """The eigen solution failed (not converged, singular shifted matrix, too few modes)."""
+
+
+Solver = Callable[[np.ndarray], np.ndarray]
+
+
+def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
+    """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
+    if pypardiso is not None:
+        upper = sp.triu(matrix, format="csr")
+        upper.sort_indices()
+        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite
+        solver.set_iparm(1, 1)  # user iparm; iparm(2) = 3: parallel nested-dissection ordering
+        solver.set_iparm(2, 3)
+        try:
+            solver.factorize(upper)
+        except PyPardisoError as exc:
+            raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "
+                             "without mass, or negative stiffness or mass") from None
+
+        def solve(rhs: np.ndarray) -> np.ndarray:
+            return solver.solve(upper, np.asfortranarray(rhs))
+
+        return solve
+    try:
+        lu = spla.splu(sp.csc_matrix(matrix))
+    except RuntimeError as exc:
+        raise EigenError(f"{source}: K − σM is singular at σ = {sigma:.4g} ({exc}): a mechanism without mass?") \
+            from None
+    return lu.solve
+
+
+def mass_operator(mass: sp.spmatrix) -> Callable[[np.ndarray], np.ndarray]:
+    """X ↦ X M for row blocks X (p × n) of a symmetric M; a diagonal (lumped) M as a row scaling."""
+    mass = sp.csr_matrix(mass)
+    diagonal = mass.diagonal()
+    if mass.nnz == np.count_nonzero(diagonal):
+        return lambda rows: rows * diagonal
+    return lambda rows: np.ascontiguousarray(rows @ mass)
+
+
+def _m_orthonormalize(block: np.ndarray, apply_mass: Callable[[np.ndarray], np.ndarray], basis: np.ndarray,
+                      mass_basis: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+    """Orthogonalise the rows of ``block`` against the M-orthonormal rows of ``basis`` and
+    M-orthonormalise them, twice (block Gram-Schmidt with re-orthogonalisation, as CholQR2), so that
+    the result is orthogonal to working precision even when the block lay nearly in the basis:
+    block = Cᵀ V + Rᵀ Q. Vectors are rows (p × n, C order). Returns Q, Q M, C and R."""
+    coefficients = np.zeros((basis.shape[0], block.shape[0]))
+    r = np.eye(block.shape[0])
+    for _ in range(2):
+        c = mass_basis @ block.T
+        block = block - c.T @ basis
+        mass_block = apply_mass(block)
+        gram = block @ mass_block.T
+        values, vectors = la.eigh(0.5 * (gram + gram.T))
+        if values.max() <= 0.0:
+            raise EigenError("the Krylov block has no mass: the mass matrix is zero on the free set")
+        deflated = values < 1e-24 * values.max()
+        values = np.where(deflated, 1.0, values)
+        transform = (vectors / np.sqrt(values)).T
+        block, mass_block = transform @ block, transform @ mass_block
+        coefficients += c @ r  # block_k = C_kᵀ V + R_kᵀ block_(k+1): accumulate both
+        step = (vectors * np.sqrt(values)).T
+        step[deflated] = 0.0
+        r = step @ r
+        if np.any(deflated):  # replace the lost directions by random ones orthogonal to everything else
+            fresh = rng.standard_normal((int(deflated.sum()), block.shape[1]))
+            block[deflated], mass_block[deflated], _, _ = _m_orthonormalize(
+                fresh, apply_mass, np.vstack([basis, block[~deflated]]),
+                np.vstack([mass_basis, mass_block[~deflated]]), rng)
+    return block, mass_block, coefficients, r
+
+
+def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, source: str = "model",
+                  block_size: int | None = None, max_blocks: int = 10, tol: float = 1e-6,
+                  max_solves: int = 40) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest ``n_modes`` eigenpairs (λ ascending, x with xᵀ M x = 1, as columns) of K x = λ M x,
+    given ``solve`` = (K − σM)⁻¹ (column blocks). Converged when ‖T x − θ x‖_M ≤ tol θ for every
+    wanted pair; the eigenvalues are then exact to about tol² (Rayleigh quotient)."""
+    n = mass.shape[0]
+    p = min(n, block_size or n_modes)
+    max_blocks = max(2, min(max_blocks, n // p))
+    apply_mass = mass_operator(mass)
+    rng = np.random.default_rng(20261213)
+    start = rng.standard_normal((p, n))
+    # basis vectors and M times them as rows: each block's transpose is the column-major n × p the solver takes
+    basis = np.empty((p * max_blocks, n))
+    mass_basis = np.empty((p * max_blocks, n))
+    solves = 0
+    while True:
+        basis[:p], mass_basis[:p], _, _ = _m_orthonormalize(start, apply_mass, basis[:0], mass_basis[:0], rng)
+        h = np.zeros((p * (max_blocks + 1), p * max_blocks))
+        for step in range(max_blocks):
+            size = p * (step + 1)
+            w = np.ascontiguousarray(solve(mass_basis[size - p:size].T).T)  # no copy: the solver returns column-major
+            solves += 1
+            q, mq, coefficients, r = _m_orthonormalize(w, apply_mass, basis[:size], mass_basis[:size], rng)
+            h[:size, size - p:size] = coefficients
+            h[size:size + p, size - p:size] = r
+            theta, y = la.eigh(0.5 * (h[:size, :size] + h[:size, :size].T))
+            theta, y = theta[::-1], np.ascontiguousarray(y[:, ::-1])  # descending θ; BLAS needs positive strides
+            residual = np.linalg.norm(r @ y[size - p:, :n_modes], axis=0)
+            converged = residual <= tol * np.abs(theta[:n_modes])
+            if np.all(converged) or step == max_blocks - 1:
+                break
+            basis[size:size + p], mass_basis[size:size + p] = q, mq
+        vectors = y[:, :p].T @ basis[:size]
+        if np.all(converged):
+            break
+        if solves >= max_solves:
+            raise EigenError(f"{source}: the eigen solution did not converge in {solves} block solves "
+                             f"({int(converged.sum())} of {n_modes} modes); ask for fewer modes")
+        start = vectors
+    keep = theta[:n_modes] > 1e-12 * theta[0]  # θ = 0: massless directions (infinite λ) are not modes
+    return sigma + 1.0 / theta[:n_modes][keep], vectors[:n_modes][keep].T

@@ -1,0 +1,84 @@
+"""The sparse eigen path (block Lanczos on PARDISO or SuperLU) against dense LAPACK on the same model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import aerotailor.structure.eigensolver as eigensolver
+from aerotailor.nastran.structure_reader import read_structure
+from aerotailor.structure import modes as modes_module
+from aerotailor.structure.assembly import assemble
+from aerotailor.structure.constraints import reduce
+from aerotailor.structure.eigensolver import EigenError, block_lanczos, factorize
+from tests.fe_models import aluminium, new_deck, plate_grid, plate_quads, write
+
+SIGMA = -(2 * np.pi * 0.5) ** 2
+
+
+@pytest.fixture(scope="module")
+def free_plate(tmp_path_factory):
+    """A free-free 0.6 m x 0.4 m aluminium plate, 24 x 16 CQUAD4: 2 550 free DOF, above the dense limit."""
+    deck = new_deck()
+    aluminium(deck)
+    deck.add_pshell(1, mid1=1, t=0.002, mid2=1, mid3=1)
+    plate_quads(deck, plate_grid(deck, 24, 16, 0.6, 0.4), 1)
+    model = read_structure(write(deck, tmp_path_factory.mktemp("plate") / "plate.bdf"))
+    k, m = assemble(model)
+    k_ff, m_ff, _ = reduce(model, k, m)
+    return model, k_ff, m_ff
+
+
+def test_block_lanczos_matches_dense(free_plate, monkeypatch):
+    model, k_ff, m_ff = free_plate
+    assert k_ff.shape[0] > modes_module.DENSE_LIMIT  # the sparse path
+    sparse = modes_module.normal_modes(model, 20)
+    monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
+    dense = modes_module.normal_modes(model, 20)
+    assert sparse.n_zero == dense.n_zero == 6  # free-free: exactly the six rigid-body modes
+    elastic = slice(6, None)
+    np.testing.assert_allclose(sparse.frequencies_hz[elastic], dense.frequencies_hz[elastic], rtol=1e-9)
+    np.testing.assert_allclose(np.abs(sparse.frequencies_hz[:6]), 0.0, atol=1e-3)
+    # mass-normalised, orthogonal, and the same elastic shapes up to the deterministic sign
+    gram = sparse.shapes.T @ (sparse.mass @ sparse.shapes)
+    np.testing.assert_allclose(gram, np.eye(20), atol=1e-8)
+    overlap = np.abs(np.einsum("im,im->m", sparse.shapes[:, elastic], sparse.mass @ dense.shapes[:, elastic]))
+    np.testing.assert_allclose(overlap, 1.0, atol=1e-8)
+
+
+def test_superlu_fallback_gives_the_same_modes(free_plate, monkeypatch):
+    _, k_ff, m_ff = free_plate
+    values, _ = block_lanczos(factorize(k_ff - SIGMA * m_ff, "plate", SIGMA), m_ff, 12, SIGMA)
+    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    fallback, vectors = block_lanczos(factorize(k_ff - SIGMA * m_ff, "plate", SIGMA), m_ff, 12, SIGMA)
+    # both agree to the accuracy of the factorisations' solves (PARDISO without refinement: ~1e-9)
+    np.testing.assert_allclose(fallback[6:], values[6:], rtol=1e-8)
+    # the Rayleigh quotient xᵀ K x of the M-normalised vectors (converged to 1e-6 in the M norm; their
+    # error's high-frequency part weighs in K) reproduces λ to a few 1e-9
+    rayleigh = np.einsum("im,im->m", vectors, k_ff @ vectors)
+    np.testing.assert_allclose(rayleigh[6:], fallback[6:], rtol=1e-8)
+
+
+def test_not_converged_is_an_error(free_plate):
+    _, k_ff, m_ff = free_plate
+    solve = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
+    with pytest.raises(EigenError, match=r"plate: the eigen solution did not converge in 2 block solves"):
+        block_lanczos(solve, m_ff, 40, SIGMA, "plate", max_blocks=2, max_solves=2)
+
+
+def test_indefinite_shifted_matrix_is_an_error():
+    if eigensolver.pypardiso is None:
+        pytest.skip("pypardiso is not installed here")
+    n = 3000
+    stiffness = sp.diags(np.r_[-1e6, np.ones(n - 1)]).tocsr()
+    with pytest.raises(EigenError, match=r"deck\.bdf: K − σM is not positive definite"):
+        factorize(stiffness - SIGMA * sp.identity(n, format="csr"), "deck.bdf", SIGMA)
+
+
+def test_singular_shifted_matrix_is_an_error_with_superlu(monkeypatch):
+    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    n = 3000
+    singular = sp.diags(np.r_[0.0, np.ones(n - 1)]).tocsr()
+    with pytest.raises(EigenError, match=r"deck\.bdf: K − σM is singular"):
+        factorize(singular, "deck.bdf", SIGMA)
