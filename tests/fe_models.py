@@ -55,3 +55,31 @@ def beam_line(model: BDF, n: int, length: float, pid: int, first_id: int = 1) ->
     for k in range(n):
         model.add_cbar(k + 1, pid, [int(ids[k]), int(ids[k + 1])], [0.0, 1.0, 0.0], None)
     return ids
+
+
+def stiffened_composite_panel(model: BDF, nx: int = 36, ny: int = 18) -> int:
+    """A quasi-isotropic carbon PCOMP panel 0.6 m x 0.3 m (nx x ny CQUAD4), clamped at x = 0, with an
+    offset CBAR stiffener along its centre line, an RBE2 tip rib (all tip grids) carrying an offset
+    CONM2, a CELAS2 spring and the tip grids in a rotated displacement system. Returns the SPC id."""
+    model.add_mat8(1, e11=135e9, e22=9e9, nu12=0.3, g12=5e9, g1z=5e9, g2z=3e9, rho=1600.0)
+    model.add_pcomp(1, [1] * 8, [0.000125] * 8, [0.0, 45.0, -45.0, 90.0, 90.0, -45.0, 45.0, 0.0])
+    aluminium(model, mid=2)
+    model.add_cord2r(3, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0])
+    ids = plate_grid(model, nx, ny, 0.6, 0.3)
+    for gid in ids[:, -1]:
+        model.nodes[int(gid)].cd = 3
+    plate_quads(model, ids, 1)
+    model.add_pbar(2, 2, A=6e-5, i1=2e-10, i2=5e-10, j=4e-10)
+    middle = ids[ny // 2]
+    for k in range(nx):
+        model.add_cbar(100_000 + k, 2, [int(middle[k]), int(middle[k + 1])], [0.0, 1.0, 0.0], None, offt="GGG",
+                       wa=[0.0, 0.0, 0.004], wb=[0.0, 0.0, 0.004])
+    model.add_grid(900_000, [0.65, 0.15, 0.0])
+    model.add_rbe2(900_001, 900_000, "123456", [int(g) for g in ids[:, -1]])
+    model.add_conm2(900_002, 900_000, 0.05, X=[0.01, 0.0, 0.0], I=[1e-5, 0.0, 2e-5, 0.0, 0.0, 2e-5])
+    # the spring's far end on a clamped grid (MYSTRAN 18 rejects a blank C2 on a grounded CELAS2)
+    corner = int(ids[-1, nx // 2])
+    model.add_grid(900_100, list(model.nodes[corner].xyz))
+    model.add_celas2(900_003, 200.0, [corner, 900_100], 3, 3)
+    model.add_spc1(1, "123456", [int(i) for i in ids[:, 0]] + [900_100])
+    return 1

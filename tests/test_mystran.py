@@ -27,3 +27,21 @@ def test_cantilever_plate_against_mystran(tmp_path) -> None:
     assert len(reference) == 4
     ours = normal_modes(read_structure(deck)).frequencies_hz
     np.testing.assert_allclose(ours, reference, rtol=0.005)
+
+
+def test_written_composite_deck_against_mystran(tmp_path) -> None:
+    """A deck written by aerotailor (PCOMP shells, offset CBAR, RBE2 + CONM2, CELAS2, a rotated CD)
+    runs in MYSTRAN unchanged and gives the same frequencies. (Tying only three grids of the tip edge
+    instead, point constraints with singular stresses, the two codes' quads differ by 0.5-1.7 % on this
+    mesh, the gap shrinking as the mesh is refined: 1.07 % at 96 x 48 for the sixth mode.)"""
+    from fe_models import stiffened_composite_panel
+
+    from aerotailor.nastran.deck_writer import write_deck
+
+    model = new_deck(coupled_mass=False)
+    spc_id = stiffened_composite_panel(model)
+    deck = write_deck(model, tmp_path / "panel.bdf", n_modes=6, spc_id=spc_id)
+    reference = run_mystran(deck, tmp_path / "mystran")
+    assert len(reference) == 6
+    ours = normal_modes(read_structure(deck)).frequencies_hz
+    np.testing.assert_allclose(ours, reference, rtol=0.005)

@@ -1,0 +1,39 @@
+"""Write a structural model held as a pyNastran BDF as a complete Nastran deck (executive control, case
+control, bulk data) that Nastran and MYSTRAN run unchanged. The glider mesher builds its models this
+way, so every model aerotailor solves can be handed to another solver."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from pyNastran.bdf.bdf import BDF
+from pyNastran.bdf.case_control_deck import CaseControlDeck
+
+
+def write_deck(model: BDF, path: str | Path, n_modes: int = 20, spc_id: int | None = None,
+               title: str = "aerotailor") -> Path:
+    """Write ``model`` as a SOL 103 deck with METHOD → an EIGRL for ``n_modes`` (added when the model
+    has none) and SPC → ``spc_id``; atomically (a temporary file renamed into place)."""
+    path = Path(path)
+    if not model.methods:
+        model.add_eigrl(sid=max(model.methods, default=0) + 1, nd=n_modes)
+    method = min(model.methods)
+    model.sol = 103
+    model.punch = False  # a whole deck, not bulk data alone
+    model.executive_control_lines = ["SOL 103", "CEND"]
+    lines = [f"TITLE = {title}", "ECHO = NONE", f"METHOD = {method}", "DISPLACEMENT(PLOT) = ALL"]
+    if spc_id is not None:
+        lines.append(f"SPC = {spc_id}")
+    model.case_control_deck = CaseControlDeck(lines + ["BEGIN BULK"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(handle)
+    try:
+        model.write_bdf(temporary, enddata=True, write_header=False)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+    return path
