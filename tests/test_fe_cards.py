@@ -198,3 +198,29 @@ def test_pcomp_cross_ply_simply_supported_plate(tmp_path) -> None:
     stiffness = d[0, 0] + 2 * (d[0, 1] + 2 * d[2, 2]) * r**2 + d[1, 1] * r**4
     omega = np.pi**2 / (a**2 * np.sqrt(rho * h)) * np.sqrt(stiffness)
     assert modes.frequencies_hz[0] == pytest.approx(omega / (2 * np.pi), rel=0.01)
+
+
+def test_distorted_warped_shell_strains_nothing_in_rigid_motion(tmp_path) -> None:
+    """A skewed, tapered and warped CQUAD4 (a thin web strip of aspect ratio 30): K d = 0 for all six
+    rigid-body motions, to round-off (the Jacobian of skewed elements and the warping offsets)."""
+    from aerotailor.structure.shell import shell_matrices
+
+    deck = new_deck()
+    deck.add_mat8(1, e11=60e9, e22=60e9, nu12=0.05, g12=4.5e9, g1z=4e9, g2z=4e9, rho=1500.0)
+    deck.add_pcomp(1, [1, 1], [0.0003, 0.0003], [45.0, -45.0])
+    corners = [[0.378, 8.5, 0.55], [0.378, 8.5, 0.559], [0.357, 8.8, 0.596], [0.351, 8.8, 0.580]]
+    for gid, xyz in enumerate(corners, start=1):
+        deck.add_grid(gid, xyz)
+    deck.add_cquad4(1, 1, [1, 2, 3, 4])
+    model = read_structure(write(deck, tmp_path / "one.bdf"))
+    xyz = model.points.xyz
+    stiffness, _, _ = shell_matrices(model.shells, xyz, coupled_mass=True)
+    for axis in range(3):
+        rotation = np.zeros(3)
+        rotation[axis] = 1.0
+        for motion in (np.r_[rotation, 0, 0, 0], None):
+            if motion is None:
+                d = np.concatenate([np.cross(rotation, xyz), np.tile(rotation, (4, 1))], axis=1).ravel()
+            else:
+                d = np.tile(motion, 4)
+            assert np.abs(stiffness[0] @ d).max() <= 1e-9 * np.abs(stiffness[0]).max() * np.abs(d).max()

@@ -94,10 +94,13 @@ def reduce(model: StructuralModel, stiffness: sp.csr_matrix, mass: sp.csr_matrix
     point = np.searchsorted(offsets, free, side="right") - 1
     component = free - offsets[point]
     is_rot = (component >= 3) & ~model.points.is_scalar[point]
-    zero = np.zeros(len(free), bool)
-    for kind in (is_rot, ~is_rot):
-        if np.any(kind):
-            zero |= kind & (diag_k <= ZERO_STIFFNESS * diag_k[kind].max())
+    # per grid, translations and rotations apart (as Nastran's AUTOSPC): a DOF whose diagonal is below
+    # ZERO_STIFFNESS times the largest of its grid's three is singular; a global scale would ground the
+    # soft rotations of thin skins in a model that also holds stiff fittings
+    group = 2 * point + is_rot
+    largest = np.zeros(2 * len(model.points.ids))
+    np.maximum.at(largest, group, diag_k)
+    zero = diag_k <= ZERO_STIFFNESS * largest[group]
     translational_free = zero & ~is_rot & (diag_m > 0)
     if np.any(translational_free):
         pts, counts = np.unique(point[translational_free], return_counts=True)

@@ -13,8 +13,8 @@ Per node six DOF in the element system (u, v, w, θx, θy, θz). Generalised str
   D' = D + 2zB + z²A). A triangle is the quadrilateral with its third node repeated.
 - PSHELL corner thicknesses T1-T4 vary the membrane thickness bilinearly ("membrane thickness at the
   grid points", Nastran QRG); bending, transverse shear and mass use the element-mean thickness. With
-  this reading the MSC HA145E tapered plate's first frequency is reproduced to 4 digits (bilinear t³ in
-  bending gives +2.8 %), see tests/test_sol103_validation.py.
+  this reading the MSC HA145E tapered plate's first frequency is reproduced within 0.14 % (bilinear t³ in
+  bending gives +3 %), see tests/test_sol103_validation.py.
 
 Mass: lumped (row sums of the consistent translational mass) or coupled translational (PARAM,COUPMASS);
 no rotary inertia, as in Nastran.
@@ -137,7 +137,7 @@ def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np
         jac = _jacobian(local, dxi, deta)
         det = np.linalg.det(jac)
         jinv = np.linalg.inv(jac)
-        dndx = jinv[:, 0, :, None] * dxi + jinv[:, 1, :, None] * deta  # (ne, 2, 4): rows ∂/∂x, ∂/∂y
+        dndx = jinv[:, :, 0, None] * dxi + jinv[:, :, 1, None] * deta  # (ne, 2, 4): ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
         dx, dy = dndx[:, 0], dndx[:, 1]
         b = strain[:, 6 * g:6 * g + 6]
         b[:, 0, 0::6] = dx
@@ -234,4 +234,25 @@ def shell_matrices(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool,
     phi = material_angle(shells, frames, xyz)
     abd, shear = constitutive_in_element_axes(shells, phi)
     k_local, node_mass = local_matrices(shells, local, abd, shear, coupled_mass, incompatible_modes)
+    heights = np.einsum("enj,ej->en", xyz - xyz.mean(axis=1, keepdims=True), frames[:, 2])
+    if np.any(np.abs(heights) > 0):
+        k_local = warping_correction(k_local, heights)
     return rotate_blocks(k_local, frames), node_mass, frames
+
+
+def warping_correction(stiffness: np.ndarray, heights: np.ndarray) -> np.ndarray:
+    """Wᵀ K W for warped quadrilaterals: the flat element sits on the nodes projected onto the mean plane,
+    joined to the real nodes (heights h_i along the normal) by rigid offsets, u' = u − h θy, v' = v + h θx,
+    so that rigid-body motion of the real nodes strains nothing (MacNeal, Finite Elements, 1994, §9.6)."""
+    k = stiffness.copy()
+    for node in range(4):
+        h = heights[:, node, None]
+        u, v, rx, ry = 6 * node, 6 * node + 1, 6 * node + 3, 6 * node + 4
+        k[:, :, ry] -= h * k[:, :, u]  # K W: columns
+        k[:, :, rx] += h * k[:, :, v]
+    for node in range(4):
+        h = heights[:, node, None]
+        u, v, rx, ry = 6 * node, 6 * node + 1, 6 * node + 3, 6 * node + 4
+        k[:, ry, :] -= h * k[:, u, :]  # Wᵀ (K W): rows
+        k[:, rx, :] += h * k[:, v, :]
+    return k
