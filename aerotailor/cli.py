@@ -12,8 +12,6 @@ from aerotailor.errors import InputError
 
 # sub-commands a later issue delivers: name -> what delivers it
 PENDING = {
-    "model": "issue #4 (the built-in 18 m glider)",
-    "modes": "issue #4 (the built-in 18 m glider; use --bdf DECK for a Nastran deck)",
     "aero": "issue #5 (vortex- and doublet-lattice aerodynamics)",
     "trim": "issue #6 (elastic and rigid trim)",
 }
@@ -78,9 +76,82 @@ def _solve(args: argparse.Namespace) -> None:
     _print_modes(data, Path(args.out))
 
 
+def _glider_pictures(glider, out: Path) -> dict:
+    """mesh.png (zones) and glider.vtk (zone of every cell) of the built glider."""
+    import numpy as np
+
+    from aerotailor.post.files import save_figure
+    from aerotailor.post.glider_plots import mesh_figure
+    from aerotailor.post.vtk import write_vtk
+
+    model = glider.model
+    zones = glider.mesh.mesh.shell_arrays()[2]
+    zone = model.shells.property_ids - 1
+    title = f"aerotailor G18 glider, {glider.density} mesh: {model.points.n_dof} DOF, {len(model.shells.ids)} shells"
+    save_figure(out / "mesh.png", mesh_figure(model, zone, zones, title))
+    shells = model.shells
+    cells = np.r_[zone[~shells.is_tria], zone[shells.is_tria], np.full(len(model.beams.ids), -1)]
+    write_vtk(out / "glider.vtk", model.points.xyz, shells.nodes[~shells.is_tria], shells.nodes[shells.is_tria][:, :3],
+              model.beams.nodes, {}, title=title, cell_scalars={"laminate_zone": cells})
+    return {"deck": "glider.bdf", "png": "mesh.png", "vtk": "glider.vtk", "zones": dict(enumerate(zones))}
+
+
+def _model(args: argparse.Namespace) -> None:
+    from aerotailor.post.files import write_json
+    from aerotailor.structure.glider_model import build_glider, model_summary
+
+    glider = build_glider(args.config, args.mesh, args.out, args.mass_case)
+    data = model_summary(glider, args.out)
+    data["files"] = _glider_pictures(glider, Path(args.out))
+    write_json(Path(args.out) / "results.json", data)
+    print(f"G18 glider, {args.mesh} mesh: {data['n_grids']} grids, {data['n_dof']} DOF, {data['n_elements']} elements; "
+          f"span {data['span_m']:.2f} m, wing area {data['wing_area_m2']:.2f} m², AR {data['aspect_ratio']:.1f}")
+    print(f"mass case {glider.case}: {data['mass_kg']:.1f} kg, CG x = {data['cg_m'][0] * 1000:.0f} mm, "
+          f"z = {data['cg_m'][2] * 1000:.0f} mm (x aft of the wing root leading edge)")
+    print(f"wrote {Path(args.out) / 'results.json'}, glider.bdf, mesh.png, glider.vtk")
+
+
+def _glider_modes(args: argparse.Namespace) -> None:
+    import numpy as np
+
+    from aerotailor.post.files import save_figure
+    from aerotailor.post.glider_plots import mode_shapes_figure
+    from aerotailor.structure.glider_model import build_glider
+    from aerotailor.structure.mode_names import mode_names
+    from aerotailor.structure.modes import normal_modes
+    from aerotailor.structure.results import grid_translations, write_modes
+
+    glider = build_glider(args.config, args.mesh, args.out, args.mass_case)
+    model = glider.model
+    modes = normal_modes(model, args.n or 30)
+    translations = grid_translations(model, modes.shapes)
+    nodes, _, _, _, parts, part_index = glider.mesh.mesh.shell_arrays()
+    grid_part = np.array(["fuselage"] * len(model.points.ids), dtype=object)
+    grid_part[model.points.index(nodes.ravel())] = np.repeat(np.array(parts, dtype=object)[part_index], 4)
+    diagonal = modes.mass.diagonal()
+    grid_mass = diagonal[model.points.dof_offset]  # translational mass of each grid (T1)
+    names = mode_names(modes.frequencies_hz, translations, model.points.xyz, grid_mass, list(grid_part))
+    data = write_modes(model, modes, args.out, extra={"glider": {"config": glider.config["source"],
+                                                                  "mesh": args.mesh, "mass_case": glider.case}})
+    data["modes"]["names"] = names
+    data["modes"]["n_mechanisms"] = len(glider.mesh.mesh.hinge_systems)
+    save_figure(Path(args.out) / "modes.png", mode_shapes_figure(model, translations, modes.frequencies_hz, names,
+                                                                  modes.n_zero))
+    data["files"] |= {"deck": "glider.bdf", "png": "modes.png"}
+    from aerotailor.post.files import write_json
+
+    write_json(Path(args.out) / "results.json", data)
+    _print_modes(data, Path(args.out))
+    for f, name in list(zip(modes.frequencies_hz, names, strict=True))[modes.n_zero:modes.n_zero + 8]:
+        print(f"  {f:8.3f} Hz  {name}")
+
+
 def _modes(args: argparse.Namespace) -> None:
+    if args.n is not None and args.n < 1:
+        raise InputError(f"--n {args.n}: the number of modes must be >= 1")
     if args.bdf is None:
-        _pending("modes")(args)
+        _glider_modes(args)
+        return
     from aerotailor.nastran.solve import modes_of_deck
 
     if args.n is not None and args.n < 1:
@@ -113,13 +184,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("model", "build the glider: glider.bdf (SOL 103 deck), results.json (mass, CG, inertia), mesh PNG")
     p.add_argument("--config", type=Path, help="glider TOML (default: the built-in G18)")
     p.add_argument("--mesh", choices=mesh_choices, default="coarse", help="mesh density (default coarse)")
-    p.set_defaults(run=_pending("model"))
+    p.add_argument("--mass-case", default="reference", help="mass case of the deck (default: reference)")
+    p.set_defaults(run=_model)
 
     p = add("modes", "free-free normal modes of the glider or of a Nastran deck")
     p.add_argument("--config", type=Path, help="glider TOML (default: the built-in G18)")
     p.add_argument("--mesh", choices=mesh_choices, default="coarse", help="mesh density (default coarse)")
+    p.add_argument("--mass-case", default="reference", help="mass case of the glider (default: reference)")
     p.add_argument("--bdf", type=Path, help="a Nastran bulk data deck instead of the glider")
-    p.add_argument("--n", type=int, help="number of modes (default: the deck's EIGRL/EIGR ND, else 20)")
+    p.add_argument("--n", type=int, help="number of modes (default: the deck's EIGRL/EIGR ND, else 20; "
+                   "glider: 30)")
     p.set_defaults(run=_modes)
 
     p = add("solve", "run a Nastran deck (SOL 103, 144, 145 as far as supported), results as JSON")

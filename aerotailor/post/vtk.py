@@ -17,8 +17,10 @@ def _block(values: np.ndarray, fmt: str) -> str:
 
 
 def write_vtk(path: str | Path, xyz: np.ndarray, quads: np.ndarray, trias: np.ndarray, lines: np.ndarray,
-              point_vectors: Mapping[str, np.ndarray], title: str = "aerotailor") -> Path:
-    """Points (n, 3), cells by point index, and named (n, 3) vector fields (e.g. mode shapes)."""
+              point_vectors: Mapping[str, np.ndarray], title: str = "aerotailor",
+              cell_scalars: Mapping[str, np.ndarray] | None = None) -> Path:
+    """Points (n, 3), cells by point index (quads, then triangles, then lines), named (n, 3) vector
+    fields (e.g. mode shapes) and integer cell fields (e.g. the laminate zone)."""
     cells = [(quads, VTK_QUAD), (trias, VTK_TRIANGLE), (lines, VTK_LINE)]
     n_cells = sum(len(c) for c, _ in cells)
     size = sum(len(c) * (c.shape[1] + 1) for c, _ in cells if len(c))
@@ -31,6 +33,11 @@ def write_vtk(path: str | Path, xyz: np.ndarray, quads: np.ndarray, trias: np.nd
     for conn, kind in cells:
         if len(conn):
             parts.append("\n".join([str(kind)] * len(conn)) + "\n")
+    if cell_scalars:
+        parts.append(f"CELL_DATA {n_cells}\n")
+        for name, values in cell_scalars.items():
+            parts.append(f"SCALARS {name} int 1\nLOOKUP_TABLE default\n")
+            parts.append("\n".join(str(int(v)) for v in values) + "\n")
     if point_vectors:
         parts.append(f"POINT_DATA {len(xyz)}\n")
         for name, values in point_vectors.items():

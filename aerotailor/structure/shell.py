@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from aerotailor.errors import InputError
 from aerotailor.structure.model import Shells
 
 GAUSS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
@@ -74,6 +75,11 @@ def material_angle(shells: Shells, frames: np.ndarray, xyz: np.ndarray) -> np.nd
     reference = np.where(use_mcid[:, None], np.nan_to_num(shells.mcid_x), edge)
     rx = np.einsum("ej,ej->e", reference, frames[:, 0])
     ry = np.einsum("ej,ej->e", reference, frames[:, 1])
+    lost = use_mcid & (np.hypot(rx, ry) < 1e-6 * np.linalg.norm(np.nan_to_num(shells.mcid_x), axis=1))
+    if np.any(lost):
+        raise InputError(f"CQUAD4/CTRIA3 {int(shells.ids[lost][0])}: the x axis of its MCID system is normal to the "
+                         f"element ({int(lost.sum())} such elements), so it gives no material angle; use another "
+                         "MCID or THETA")
     base = np.arctan2(ry, rx)
     return base + np.where(use_mcid, 0.0, shells.theta)
 

@@ -1,0 +1,178 @@
+"""The glider mesh as a Nastran SOL 103 deck: MAT8/PCOMP per laminate zone (ply angles from a spanwise
+material system on the lifting surfaces), MAT1/PBAR bars, hinge systems, RBE2 hinges, RBE3 spiders and
+CONM2 masses of a mass case. The few property and rigid-element cards are written by pyNastran; the
+many GRID, CQUAD4 and CBAR cards as free-field lines from the arrays."""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from pyNastran.bdf.bdf import BDF
+
+from aerotailor.errors import InputError
+from aerotailor.geometry.config import mass_case
+from aerotailor.structure.glider_mesh import GliderMesh
+
+SPANWISE_Y, SPANWISE_Z = 2, 3  # material systems: x along basic y (wings, tail), along z (fin)
+FITTING_E = 120e9
+
+
+def component_of_zone(zone: str) -> str:
+    for prefix in ("wing", "htail", "fin"):
+        if zone.startswith(prefix):
+            return prefix
+    return "wing" if zone == "control_skin" else "fuselage"
+
+
+def shell_areas(xyz: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+    """Areas of quads (triangles repeat their third node): ½ |d13 × d24|."""
+    p = xyz[nodes - 1]
+    return 0.5 * np.linalg.norm(np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]), axis=1)
+
+
+def laminate_mass_per_area(config: dict, laminate: str) -> float:
+    return float(sum(config["materials"][m]["rho"] * config["materials"][m]["ply_thickness"]
+                     for m, _ in config["laminates"][laminate]))
+
+
+def calibrate_nsm(glider: GliderMesh, config: dict) -> tuple[dict[str, float], dict[str, float]]:
+    """Non-structural mass per area of each component (kg/m²) so that laminates, bars and NSM make the
+    configured component masses; also the structural (laminate and bar) mass of each."""
+    mesh = glider.mesh
+    xyz = mesh.positions()
+    nodes, _, zones, zone_index, _, _ = mesh.shell_arrays()
+    area = shell_areas(xyz, nodes)
+    structural, areas = {}, {}
+    for z, zone in enumerate(zones):
+        component = component_of_zone(zone)
+        mass = area[zone_index == z].sum() * laminate_mass_per_area(config, config["zones"][zone])
+        structural[component] = structural.get(component, 0.0) + mass
+        areas[component] = areas.get(component, 0.0) + area[zone_index == z].sum()
+    for bars, keys in zip(mesh.bars.nodes, mesh.bars.properties, strict=True):
+        section = mesh.bar_sections[int(keys[0])]
+        if section.get("component"):
+            length = np.linalg.norm(xyz[bars[:, 1] - 1] - xyz[bars[:, 0] - 1], axis=1).sum()
+            mass = config["materials"][section["material"]]["rho"] * section["A"] * length
+            structural[section["component"]] = structural.get(section["component"], 0.0) + mass
+    targets = dict(config["component_mass_kg"])
+    targets["wing"] = 2 * targets["wing"]  # the configured wing mass is per wing
+    nsm = {}
+    for component, target in targets.items():
+        extra = target - structural.get(component, 0.0)
+        if extra < 0:
+            configured = config["component_mass_kg"][component]
+            raise InputError(f"{config['source']}: component_mass_kg.{component} = {configured}"
+                             f" is below the mass of its laminates and bars ({structural[component]:.1f} kg"
+                             f"{' for both wings' if component == 'wing' else ''}); raise it or thin the laminates")
+        nsm[component] = extra / areas[component]
+    return nsm, structural
+
+
+def write_glider_deck(glider: GliderMesh, config: dict, path: str | Path, case_name: str = "reference",
+                      n_modes: int = 30) -> Path:
+    """Write the SOL 103 deck of the glider in mass case ``case_name``; atomically."""
+    case = mass_case(config, case_name)
+    mesh = glider.mesh
+    xyz = mesh.positions()
+    nsm, _ = calibrate_nsm(glider, config)
+    cards = BDF(debug=None)
+    cards.add_cord2r(SPANWISE_Y, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])  # x along y, z along x
+    cards.add_cord2r(SPANWISE_Z, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])  # x along z
+    for number, (origin, axis) in enumerate(mesh.systems):
+        normal = np.cross(axis, [0.0, 0.0, 1.0]) if abs(axis[2]) < 0.9 else np.cross(axis, [1.0, 0.0, 0.0])
+        normal /= np.linalg.norm(normal)
+        cards.add_cord2r(101 + number, list(origin), list(origin + normal), list(origin + axis))
+    materials = {}
+    for name, m in config["materials"].items():
+        mid = len(materials) + 1
+        materials[name] = mid
+        if "E1" in m:
+            cards.add_mat8(mid, e11=m["E1"], e22=m["E2"], nu12=m["nu12"], g12=m["G12"], g1z=m["G13"], g2z=m["G23"],
+                           rho=m["rho"])
+        else:
+            cards.add_mat1(mid, m["E"], m["G"], None, rho=m["rho"])
+    materials["fitting"] = len(materials) + 1
+    cards.add_mat1(materials["fitting"], FITTING_E, FITTING_E / 2.6, None, rho=0.0)
+    nodes, tria, zones, zone_index, _, _ = mesh.shell_arrays()
+    for z, zone in enumerate(zones):
+        plies = config["laminates"][config["zones"][zone]]
+        cards.add_pcomp(z + 1, [materials[m] for m, _ in plies],
+                        [config["materials"][m]["ply_thickness"] for m, _ in plies], [a for _, a in plies],
+                        nsm=nsm[component_of_zone(zone)], comment=f" zone {zone}")
+    for number, section in enumerate(mesh.bar_sections):
+        cards.add_pbar(1001 + number, materials[section["material"]], A=section["A"], i1=section["I1"],
+                       i2=section["I2"], j=section["J"])
+    eid = len(nodes) + sum(len(b) for b in mesh.bars.nodes) + 1
+    for independent, dependents, components, _ in mesh.rbe2:
+        cards.add_rbe2(eid, independent, components, dependents)
+        eid += 1
+    for reference, independents in mesh.rbe3:
+        cards.add_rbe3(eid, reference, "123456", [1.0], ["123"], [independents])
+        eid += 1
+    items = {item["name"]: item for item in config["mass_item"]}
+    for name in case["items"]:
+        if name == "water":
+            water = case.get("water_kg", items["water"]["mass_kg"])
+            for side in ("water_right", "water_left"):
+                cards.add_conm2(eid, glider.mass_grids[side], water / 2, comment=f" {side}")
+                eid += 1
+        else:
+            cards.add_conm2(eid, glider.mass_grids[name], items[name]["mass_kg"], comment=f" {name}")
+            eid += 1
+    cards.add_eigrl(1, nd=n_modes)
+    cards.add_param("GRDPNT", [0])
+    small = io.StringIO()
+    cards.write_bdf(small, enddata=False, write_header=False, close=False)
+
+    lines = [f"$ aerotailor glider, mesh from {config['source']}, mass case {case_name}\n", "SOL 103\n", "CEND\n",
+             "TITLE = aerotailor G18 glider\n", "ECHO = NONE\n", "METHOD = 1\n", "DISPLACEMENT(PLOT) = ALL\n",
+             "BEGIN BULK\n", small.getvalue()]
+    buffer = io.StringIO()
+    cd = np.zeros(len(xyz), dtype=np.int64)
+    for grid, system in mesh.grid_cd.items():
+        cd[grid - 1] = system
+    ids = np.arange(1, len(xyz) + 1)
+    used = np.zeros(len(xyz), bool)  # grids of no element (in the canopy cut-out) are left out
+    used[nodes.ravel() - 1] = True
+    for bars in mesh.bars.nodes:
+        used[bars.ravel() - 1] = True
+    for independent, dependents, _, _ in mesh.rbe2:
+        used[np.r_[independent, dependents] - 1] = True
+    for reference, independents in mesh.rbe3:
+        used[np.r_[reference, independents] - 1] = True
+    np.savetxt(buffer, np.column_stack([ids, xyz, cd])[used], fmt="GRID,%d,,%.7f,%.7f,%.7f,%d")
+    # material x axis: spanwise on lifting surfaces, basic x on ribs and fuselage; frames (normal along x)
+    # take THETA = 0 (their element axes), where a projected system axis would vanish
+    material_system = np.array([SPANWISE_Z if zone.startswith("fin") and not zone.endswith("rib")
+                                else -1 if zone == "bulkhead"
+                                else 0 if zone.endswith("rib") or component_of_zone(zone) == "fuselage"
+                                else SPANWISE_Y for zone in zones])[zone_index]
+    eids = np.arange(1, len(nodes) + 1)
+    pid = zone_index + 1
+    for kind, selected in (("CQUAD4", ~tria), ("CTRIA3", tria)):
+        corners = nodes[:, :4] if kind == "CQUAD4" else nodes[:, :3]
+        n = corners.shape[1]
+        for by_mcid in (True, False):
+            rows = selected & ((material_system >= 0) == by_mcid)
+            if np.any(rows):
+                last = ",%d" if by_mcid else ",0.0"
+                table = np.column_stack([eids, pid, corners] + ([material_system] if by_mcid else []))[rows]
+                np.savetxt(buffer, table, fmt=f"{kind},%d,%d" + ",%d" * n + last)
+    start = len(nodes) + 1
+    for bars, keys, orientation in zip(mesh.bars.nodes, mesh.bars.properties, mesh.bars.orientation, strict=True):
+        bar_ids = np.arange(start, start + len(bars))
+        start += len(bars)
+        np.savetxt(buffer, np.column_stack([bar_ids, 1001 + keys, bars, orientation]),
+                   fmt="CBAR,%d,%d,%d,%d,%.6f,%.6f,%.6f")
+    lines += [buffer.getvalue(), "ENDDATA\n"]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(handle, "w") as out:
+        out.writelines(lines)
+    os.replace(temporary, path)
+    return path

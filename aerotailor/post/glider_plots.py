@@ -1,0 +1,61 @@
+"""Pictures of the glider: the mesh coloured by laminate zone and mode shapes (top and side views)."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from aerotailor.structure.model import StructuralModel
+
+
+def mesh_figure(model: StructuralModel, zone_of_shell: np.ndarray, zone_names: list[str], title: str) -> Figure:
+    """Top (x-y) and side (x-z) views of the shells, coloured by laminate zone."""
+    figure = Figure(figsize=(13, 8), layout="constrained")
+    top, side = figure.subplots(2, 1, height_ratios=[3, 1.2])
+    colours = colormaps["tab20"](np.arange(len(zone_names)) % 20)
+    corners = model.points.xyz[model.shells.nodes]
+    for ax, (i, j), label in ((top, (1, 0), "y (m)"), (side, (0, 2), "z (m)")):
+        order = np.argsort(corners[:, :, 2 if ax is top else 1].mean(axis=1))  # draw the upper side last
+        polygons = corners[order][:, :, [i, j]] if ax is top else corners[order][:, :, [0, 2]]
+        ax.add_collection(PolyCollection(polygons, facecolors=colours[zone_of_shell[order]], edgecolors="0.2",
+                                         linewidths=0.1))
+        ax.autoscale()
+        ax.set_aspect("equal")
+        ax.set_xlabel("y (m)" if ax is top else "x (m)")
+        ax.set_ylabel("x (m)" if ax is top else label)
+        ax.grid(alpha=0.2)
+    top.invert_yaxis()
+    figure.legend(handles=[Patch(color=colours[k], label=name) for k, name in enumerate(zone_names)],
+                  loc="outside right upper", fontsize=8, title="laminate zone")
+    top.set_title(title)
+    return figure
+
+
+def mode_shapes_figure(model: StructuralModel, translations: np.ndarray, frequencies: np.ndarray,
+                       names: list[str], first: int, count: int = 6) -> Figure:
+    """Top views of ``count`` elastic modes from index ``first``: grids coloured by the vertical
+    displacement, deformed in x-y by the in-plane one (scaled)."""
+    figure = Figure(figsize=(13, 2.6 * ((count + 1) // 2)), layout="constrained")
+    axes = figure.subplots((count + 1) // 2, 2, squeeze=False).ravel()
+    xyz = model.points.xyz
+    used = np.unique(model.shells.nodes)
+    span = np.ptp(xyz[used, 1])
+    for ax, mode in zip(axes, range(first, min(first + count, translations.shape[2])), strict=False):
+        u = translations[used, :, mode]
+        scale = 0.08 * span / max(np.abs(u).max(), 1e-300)
+        w = u[:, 2] * scale
+        limit = max(np.abs(w).max(), 1e-12)
+        ax.scatter(xyz[used, 1] + scale * u[:, 1], xyz[used, 0] + scale * u[:, 0], c=w, s=1.5, cmap="coolwarm",
+                   vmin=-limit, vmax=limit)
+        ax.set_aspect("equal")
+        ax.invert_yaxis()
+        ax.set_title(f"mode {mode + 1}: {frequencies[mode]:.3g} Hz, {names[mode]}", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    for ax in axes[count:]:
+        ax.set_visible(False)
+    figure.suptitle("elastic modes, top view (colour: vertical displacement, red up)")
+    return figure

@@ -1,0 +1,106 @@
+"""The built-in glider from configuration to solved-for structure: mesh, deck, structural model, mass
+properties of every mass case and the mesh-quality figures."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aerotailor.geometry.config import load_config
+from aerotailor.geometry.lifting_surface import wing_planform
+from aerotailor.nastran.glider_deck import write_glider_deck
+from aerotailor.nastran.structure_reader import read_structure
+from aerotailor.structure.assembly import assemble
+from aerotailor.structure.glider_mesh import GliderMesh, build_glider_mesh
+from aerotailor.structure.mass_properties import mass_properties
+from aerotailor.structure.model import StructuralModel
+
+
+@dataclass
+class Glider:
+    config: dict
+    density: str
+    case: str
+    mesh: GliderMesh
+    deck: Path
+    model: StructuralModel
+
+
+def build_glider(config_path: str | Path | None, density: str, out: str | Path, case: str = "reference",
+                 n_modes: int = 30) -> Glider:
+    """Mesh the glider, write ``out/glider.bdf`` for mass case ``case`` and read it back as the model."""
+    config = load_config(config_path)
+    mesh = build_glider_mesh(config, density)
+    deck = write_glider_deck(mesh, config, Path(out) / "glider.bdf", case, n_modes)
+    return Glider(config, density, case, mesh, deck, read_structure(deck))
+
+
+def shell_quality(model: StructuralModel) -> dict:
+    """Quadrilateral fraction; per element: area, aspect ratio (longest over shortest edge), warp and
+    convexity (all corner cross products along the normal positive); grids no element uses."""
+    shells = model.shells
+    p = model.points.xyz[shells.nodes]
+    normal = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    area = 0.5 * np.linalg.norm(normal, axis=1)
+    unit = normal / np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+    quads = ~shells.is_tria
+    edges = np.linalg.norm(np.roll(p, -1, axis=1) - p, axis=2)
+    edges = np.where(shells.is_tria[:, None] & (np.arange(4) == 2), np.nan, edges)
+    aspect = np.nanmax(edges, axis=1) / np.nanmin(np.where(edges > 0, edges, np.nan), axis=1)
+    corners = np.einsum("enj,ej->en", np.cross(p - np.roll(p, 1, axis=1), np.roll(p, -1, axis=1) - p), unit)
+    convex = np.all(corners[quads] > 0, axis=1)
+    centre = p.mean(axis=1)
+    warp = np.abs(np.einsum("enj,ej->en", p - centre[:, None], unit)).max(axis=1) / np.sqrt(np.maximum(area, 1e-300))
+    used = np.zeros(len(model.points.ids), bool)
+    used[shells.nodes.ravel()] = True
+    used[model.beams.nodes.ravel()] = True
+    rigid = model.rigid
+    if rigid.dependent:
+        dofs = np.concatenate([np.asarray(rigid.dependent), *rigid.independent])
+        used[np.searchsorted(model.points.dof_offset, dofs, side="right") - 1] = True
+    return {"n_shells": int(len(shells.ids)), "quad_fraction": float(quads.mean()),
+            "min_area_m2": float(area.min()), "max_aspect_ratio": float(np.nanmax(aspect)),
+            "n_not_convex": int((~convex).sum()), "max_warp": float(warp.max()),
+            "n_unused_grids": int((~used & ~model.points.is_scalar).sum())}
+
+
+def mass_cases(glider: Glider, out: str | Path) -> dict:
+    """Mass, CG and inertia about the CG (assembled mass matrix, as the grid point weight generator) of
+    every configured mass case, beside its targets."""
+    result = {}
+    for case in glider.config["mass_case"]:
+        if case["name"] == glider.case:
+            model = glider.model
+        else:
+            path = write_glider_deck(glider.mesh, glider.config, Path(out) / f".case_{case['name']}.bdf",
+                                     case["name"])
+            model = read_structure(path)
+            path.unlink()
+        _, mass = assemble(model)
+        props = mass_properties(model.points, mass)
+        result[case["name"]] = {"mass_kg": props.mass, "cg_m": props.cg.tolist(),
+                                "inertia_kgm2": props.inertia_components, "target_mass_kg": case["mass_kg"],
+                                "target_cg_x_m": case.get("cg_x_m")}
+    return result
+
+
+def model_summary(glider: Glider, out: str | Path) -> dict:
+    """results.json of ``aerotailor model`` (DESIGN §3)."""
+    cases = mass_cases(glider, out)
+    this = cases[glider.case]
+    model = glider.model
+    planform = wing_planform(glider.config)
+    n_rigid_elements = len(set(model.rigid.element_ids))
+    return {
+        "config": glider.config["source"], "mesh": glider.density, "mass_case": glider.case,
+        "mass_kg": this["mass_kg"], "cg_m": this["cg_m"], "inertia_kgm2": this["inertia_kgm2"],
+        "inertia_note": "[Ixx, Iyy, Izz, Ixz] about the CG, Ixz = ∫ x z dm",
+        **planform,
+        "n_grids": int((~model.points.is_scalar).sum()), "n_dof": int(model.points.n_dof),
+        "n_elements": int(len(model.shells.ids) + len(model.beams.ids) + n_rigid_elements),
+        "n_shells": int(len(model.shells.ids)), "n_beams": int(len(model.beams.ids)),
+        "n_rigid_elements": n_rigid_elements, "mesh_quality": shell_quality(model), "mass_cases": cases,
+        "control_surfaces": {name: count for s in glider.mesh.surfaces.values() for name, count in s.hinges.items()},
+    }

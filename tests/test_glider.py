@@ -1,0 +1,114 @@
+"""The built-in G18 glider: configuration, geometry, mesh quality, mass cases and free-free modes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from aerotailor import InputError
+from aerotailor.cli import main
+from aerotailor.geometry.airfoil import glider_section, read_selig
+from aerotailor.geometry.config import load_config
+from aerotailor.geometry.lifting_surface import wing_planform
+from aerotailor.structure.glider_model import build_glider, mass_cases, shell_quality
+from aerotailor.structure.modes import normal_modes
+
+
+@pytest.fixture(scope="module")
+def coarse(tmp_path_factory):
+    out = tmp_path_factory.mktemp("glider")
+    return build_glider(None, "coarse", out), out
+
+
+def test_planform_against_hand_calculation() -> None:
+    # trapezoids y = 0-3-6-8-9 m, c = 0.82-0.74-0.56-0.38-0.25 m (DESIGN §5):
+    # half area 3(0.82+0.74)/2 + 3(0.74+0.56)/2 + 2(0.56+0.38)/2 + (0.38+0.25)/2 = 5.545 m²
+    # ∫c² dy = Σ Δy (c1² + c1 c2 + c2²)/3 = 1.8268 + 1.2756 + 0.44720 + 0.10063 = 3.65023 m³
+    planform = wing_planform(load_config())
+    assert planform["span_m"] == 18.0
+    assert planform["wing_area_m2"] == pytest.approx(11.09, rel=1e-12)
+    assert planform["aspect_ratio"] == pytest.approx(18.0**2 / 11.09, rel=1e-12)
+    assert planform["mac_m"] == pytest.approx(3.65023 / 5.545, rel=1e-5)
+
+
+def test_builtin_section_and_selig_file(tmp_path) -> None:
+    section = glider_section(0.135, 0.035)
+    assert section.thickness == pytest.approx(0.135, rel=5e-3)  # NACA thickness form: t at x/c ≈ 0.30
+    assert section.camber(np.array([0.45]))[0] == pytest.approx(0.035, rel=1e-4)  # between 201 samples
+    lines = ["test section"] + [f"{x:.6f} {z:.6f}" for x, z in zip(section.x[::-1], section.z_upper[::-1],
+                                                                       strict=True)]
+    lines += [f"{x:.6f} {z:.6f}" for x, z in zip(section.x[1:], section.z_lower[1:], strict=True)]
+    (tmp_path / "test.dat").write_text("\n".join(lines))
+    again = read_selig(tmp_path / "test.dat")
+    x = np.linspace(0.01, 0.99, 50)
+    np.testing.assert_allclose(again.upper(x), section.upper(x), atol=2e-5)
+    np.testing.assert_allclose(again.lower(x), section.lower(x), atol=2e-5)
+
+
+@pytest.mark.parametrize("text,message", [
+    ("[wing]\nchord_m = [1.0]\n", "unknown key 'wing.chord_m'"),
+    ("[wing]\nchords_m = [0.8, -0.7, 0.5, 0.3, 0.2]\n", "wing.chords_m = .*positive numbers"),
+    ("[wing]\nstations_y_m = [0.0, 3.0, 2.0, 8.0, 9.0]\n", "wing.stations_y_m = .*ascending"),
+    ("[[wing.control_surface]]\nname = 'aileron'\ny_m = [8.0, 9.5]\nhinge = 0.8\n",
+     r"wing.control_surface\[0\].y_m = \[8.0, 9.5\] .* within 0.31..9 m"),
+    ("[zones]\nwing_rib = 'balsa'\n", "zones.wing_rib = 'balsa' .*a laminate of"),
+    ("[[mass_case]]\nname = 'x'\nitems = ['pilot', 'beer']\nmass_kg = 420.0\n", r"mass_case\[0\].items"),
+])
+def test_bad_config_names_the_key(tmp_path, text, message) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(InputError, match=message):
+        load_config(path)
+
+
+def test_mesh_quality(coarse) -> None:
+    glider, _ = coarse
+    quality = shell_quality(glider.model)
+    assert quality["quad_fraction"] > 0.99
+    assert quality["n_not_convex"] == 0
+    assert quality["min_area_m2"] > 1e-5
+    assert quality["max_aspect_ratio"] < 50
+    assert quality["max_warp"] < 0.05
+    assert quality["n_unused_grids"] == 0
+    assert glider.model.points.n_dof < 20_000  # coarse: for optimisation
+
+
+def test_mass_and_cg_of_every_case(coarse) -> None:
+    """Each case's mass from the assembled mass matrix within 1 % of its target, CG within 1 % of the MAC
+    of the configured CG; the empty glider's CG lies aft of the loaded one (no pilot)."""
+    glider, out = coarse
+    cases = mass_cases(glider, out)
+    mac = wing_planform(glider.config)["mac_m"]
+    for name, case in cases.items():
+        assert case["mass_kg"] == pytest.approx(case["target_mass_kg"], rel=0.01), name
+        assert abs(case["cg_m"][1]) < 1e-9
+        if case["target_cg_x_m"] is not None:
+            assert abs(case["cg_m"][0] - case["target_cg_x_m"]) < 0.01 * mac, name
+    assert cases["empty"]["cg_m"][0] > cases["reference"]["cg_m"][0] + 0.1
+    assert all(value > 0 for value in cases["reference"]["inertia_kgm2"][:3])
+
+
+def test_rigid_body_and_mechanism_modes(coarse) -> None:
+    """Free-free: exactly 6 rigid-body modes plus one mechanism per hinged control surface (6), then
+    the first elastic mode, symmetric wing bending, between 1 and 3 Hz."""
+    glider, _ = coarse
+    modes = normal_modes(glider.model, 20)
+    n_surfaces = len(glider.mesh.mesh.hinge_systems)
+    assert n_surfaces == 6
+    assert modes.n_zero == 6 + n_surfaces
+    assert 1.0 < modes.frequencies_hz[modes.n_zero] < 3.0
+
+
+def test_model_and_modes_commands(tmp_path) -> None:
+    assert main(["model", "--out", str(tmp_path / "model")]) == 0
+    data = json.loads((tmp_path / "model" / "results.json").read_text())
+    for key in ("mass_kg", "cg_m", "inertia_kgm2", "span_m", "wing_area_m2", "n_grids", "n_dof", "n_elements"):
+        assert key in data
+    assert data["mass_kg"] == pytest.approx(525.0, rel=0.01)
+    for name in ("glider.bdf", "mesh.png", "glider.vtk"):
+        assert (tmp_path / "model" / name).stat().st_size > 1000
+    assert main(["modes", "--n", "16", "--out", str(tmp_path / "modes")]) == 0
+    modes = json.loads((tmp_path / "modes" / "results.json").read_text())["modes"]
+    assert modes["n_rigid"] == 12 and modes["n_mechanisms"] == 6
+    assert modes["names"][12] == "wing bending (symmetric)"
+    assert (tmp_path / "modes" / "modes.png").stat().st_size > 1000
