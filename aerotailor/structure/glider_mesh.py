@@ -23,7 +23,8 @@ from aerotailor.structure.mesh_builder import MeshBuilder
 
 STUB = {"material": "fitting", "A": 4e-3, "I1": 1e-5, "I2": 1e-5, "J": 1e-5, "component": None}  # massless stubs
 LONGERON = {"material": "spar_cap", "A": 1.2e-4, "I1": 2e-9, "I2": 2e-9, "J": 3e-9, "component": "fuselage"}
-SPIDER_GRIDS = 12  # independent grids of a mass spider
+SPIDER_RADIUS_M = 0.35  # a mass item hangs on the grids of its part within this radius (a seat pan, a tank)
+SPIDER_MAX_GRIDS = 200  # evenly thinned beyond this, to keep the RBE3 small on fine meshes
 JOINT_LENGTH = {"wing": 0.6, "tail": 0.25}  # spanwise extent of the spar webs a joint spider takes (m)
 
 
@@ -397,8 +398,11 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
                        ("water_left", p * [1, -1, 1], wing_grids["wing_left"])]
         for name, point, candidates in targets:
             tree = cKDTree(positions[candidates - 1])
-            _, nearest = tree.query(point, k=SPIDER_GRIDS)
-            mass_grids[name] = _spider(mesh, point, candidates[nearest])
+            near = np.array(sorted(tree.query_ball_point(point, SPIDER_RADIUS_M)), dtype=np.int64)
+            if len(near) < 12:  # a coarse mesh: at least the 12 nearest
+                near = tree.query(point, k=12)[1]
+            near = near[np.linspace(0, len(near) - 1, min(len(near), SPIDER_MAX_GRIDS)).astype(np.int64)]
+            mass_grids[name] = _spider(mesh, point, candidates[near])
     components = {name: name for name in ("wing_right", "wing_left", "htail", "fin", "fuselage")}
     for name in ("wing_right", "wing_left", "htail", "fin"):
         surface = {"wing_right": wing_surface(config), "wing_left": wing_surface(config, True),
