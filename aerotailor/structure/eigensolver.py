@@ -81,10 +81,12 @@ def _m_orthonormalize(block: np.ndarray, apply_mass: Callable[[np.ndarray], np.n
     block = Cᵀ V + Rᵀ Q. Vectors are rows (p × n, C order). Returns Q, Q M, C and R."""
     coefficients = np.zeros((basis.shape[0], block.shape[0]))
     r = np.eye(block.shape[0])
+    mass_block = None
     for _ in range(2):
         c = mass_basis @ block.T
         block = block - c.T @ basis
-        mass_block = apply_mass(block)
+        # M times the block: once from the sparse M, in the second pass by the same linear update (GEMM)
+        mass_block = apply_mass(block) if mass_block is None else mass_block - c.T @ mass_basis
         gram = block @ mass_block.T
         values, vectors = la.eigh(0.5 * (gram + gram.T))
         if values.max() <= 0.0:
