@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from fe_models import aluminium, new_deck, plate_grid, plate_quads, write
 
 import aerotailor.structure.eigensolver as eigensolver
 from aerotailor.nastran.structure_reader import read_structure
@@ -12,7 +13,6 @@ from aerotailor.structure import modes as modes_module
 from aerotailor.structure.assembly import assemble
 from aerotailor.structure.constraints import reduce
 from aerotailor.structure.eigensolver import EigenError, block_lanczos, factorize
-from tests.fe_models import aluminium, new_deck, plate_grid, plate_quads, write
 
 SIGMA = -(2 * np.pi * 0.5) ** 2
 

@@ -1,0 +1,1 @@
+"""Potential-flow aerodynamics: lifting-surface lattices and vortex-lattice influence coefficients."""

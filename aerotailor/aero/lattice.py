@@ -1,0 +1,76 @@
+"""Lifting-surface lattices of flat quadrilateral boxes, as Nastran's CAERO1.
+
+A surface is a quadrilateral given by its leading-edge points (1 inboard, 4 outboard) and the chords
+along x there; it is divided into boxes by span and chord fractions (AEFACT lists or uniform). Each box
+has corners 1 (leading edge, inboard), 2 (trailing edge, inboard), 3 (trailing edge, outboard),
+4 (leading edge, outboard); its bound vortex lies on the quarter-chord line from P1 (inboard) to P3
+(outboard), its collocation point ("j point") at three-quarter chord and mid span, its normal N points
+up (for a wing). Panels stay flat and their chords parallel to x; camber and twist enter as normalwash.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aerotailor.errors import InputError
+
+
+@dataclass
+class Lattice:
+    corners: np.ndarray  # (n, 4, 3)
+    surface: np.ndarray  # (n,) index of the surface a box belongs to
+    names: list[str]
+
+    def __post_init__(self) -> None:
+        c = self.corners
+        self.p1 = c[:, 0] + 0.25 * (c[:, 1] - c[:, 0])  # bound vortex, inboard end
+        self.p3 = c[:, 3] + 0.25 * (c[:, 2] - c[:, 3])  # bound vortex, outboard end
+        inner_j = c[:, 0] + 0.75 * (c[:, 1] - c[:, 0])
+        outer_j = c[:, 3] + 0.75 * (c[:, 2] - c[:, 3])
+        self.collocation = 0.5 * (inner_j + outer_j)
+        self.centre = c.mean(axis=1)
+        normal = np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1])
+        self.area = 0.5 * np.linalg.norm(normal, axis=1)
+        self.normal = normal / (2 * self.area[:, None])
+        self.chord = 0.5 * ((c[:, 1, 0] - c[:, 0, 0]) + (c[:, 2, 0] - c[:, 3, 0]))
+
+    @property
+    def n(self) -> int:
+        return len(self.corners)
+
+
+def divisions(count: int, spacing: str = "uniform") -> np.ndarray:
+    """Fractions 0..1 for ``count`` boxes: uniform, or cosine (refined at both ends)."""
+    u = np.linspace(0.0, 1.0, count + 1)
+    if spacing == "cosine":
+        return 0.5 * (1 - np.cos(np.pi * u))
+    if spacing != "uniform":
+        raise InputError(f"spacing '{spacing}': use 'uniform' or 'cosine'")
+    return u
+
+
+def surface_boxes(p1: np.ndarray, chord1: float, p4: np.ndarray, chord4: float, span_fractions: np.ndarray,
+                  chord_fractions: np.ndarray) -> np.ndarray:
+    """Corners (n_span·n_chord, 4, 3) of a CAERO1-like surface; boxes run chordwise first (Nastran order)."""
+    p1, p4 = np.asarray(p1, float), np.asarray(p4, float)
+    s = np.asarray(span_fractions, float)
+    c = np.asarray(chord_fractions, float)
+    if np.any(np.diff(s) <= 0) or np.any(np.diff(c) <= 0) or s[0] != 0 or c[0] != 0 or s[-1] != 1 or c[-1] != 1:
+        raise InputError("box divisions must rise strictly from 0 to 1")
+    if chord1 <= 0 or chord4 <= 0:
+        raise InputError(f"chords {chord1}, {chord4}: must be positive")
+    le = p1 + s[:, None] * (p4 - p1)  # leading edge at the span stations
+    chord = chord1 + s * (chord4 - chord1)
+    grid = le[:, None, :] + (c[None, :, None] * chord[:, None, None]) * np.array([1.0, 0.0, 0.0])
+    ns, nc = len(s) - 1, len(c) - 1
+    corners = np.stack([grid[:-1, :-1], grid[:-1, 1:], grid[1:, 1:], grid[1:, :-1]], axis=2)  # (ns, nc, 4, 3)
+    return corners.reshape(ns * nc, 4, 3)
+
+
+def lattice_of(surfaces: list[tuple[str, np.ndarray]]) -> Lattice:
+    """One lattice from named surfaces' box corners."""
+    corners = np.concatenate([c for _, c in surfaces])
+    index = np.concatenate([np.full(len(c), k) for k, (_, c) in enumerate(surfaces)])
+    return Lattice(corners, index, [name for name, _ in surfaces])

@@ -1,0 +1,76 @@
+"""Vortex lattice: against PanelAero on the same boxes, against Jones' lifting-line correction for an
+elliptic wing, and the xz-symmetry image against the full span."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from aerotailor.aero.lattice import divisions, lattice_of, surface_boxes
+from aerotailor.aero.vlm import aic
+
+
+def _configuration():
+    wing = surface_boxes([0, 0, 0], 1.0, [0.5, 4.0, 0.35], 0.5, divisions(8, "cosine"), divisions(4))
+    tail = surface_boxes([5, 0, 1.0], 0.6, [5.2, 1.5, 1.0], 0.4, divisions(4), divisions(3))
+    fin = surface_boxes([4.8, 0, 0.0], 0.8, [5.0, 0.0, 1.0], 0.6, divisions(4), divisions(3))
+    return lattice_of([("wing", wing), ("htail", tail), ("fin", fin)])
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.5, 0.8])
+def test_aic_equals_panelaero(mach) -> None:
+    """Swept, tapered wing with dihedral, a T-tail and a fin (normal along y): A_jj of PanelAero's
+    VLM.calc_Ajj on the same boxes (PanelAero's aerogrid: offset_j, P1, P3, N, A, l), and the
+    xz-symmetric A_jj against PanelAero's mirrored grid (RR − LR)."""
+    vlm = pytest.importorskip("panelaero.VLM")
+    lattice = _configuration()
+    grid = {"offset_j": lattice.collocation.copy(), "offset_P1": lattice.p1.copy(), "offset_P3": lattice.p3.copy(),
+            "N": lattice.normal.copy(), "A": lattice.area.copy(), "l": lattice.chord.copy(), "n": lattice.n,
+            "offset_k": lattice.centre.copy(), "offset_l": lattice.centre.copy()}
+    with np.errstate(all="ignore"):
+        reference, _ = vlm.calc_Ajj(copy.deepcopy(grid), mach)
+        mirrored, _ = vlm.calc_Ajj(vlm.mirror_aerogrid_xz(copy.deepcopy(grid)), mach)
+    n = lattice.n
+    np.testing.assert_allclose(aic(lattice, mach), reference, rtol=0, atol=1e-12 * np.abs(reference).max())
+    symmetric = mirrored[:n, :n] - mirrored[:n, n:]
+    np.testing.assert_allclose(aic(lattice, mach, xz_symmetry=True), symmetric, rtol=0,
+                               atol=1e-12 * np.abs(symmetric).max())
+
+
+def _elliptic_wing(aspect_ratio: float, n_span: int, n_chord: int, half: bool):
+    """Flat elliptic planform (straight mid-chord line), span 2, boxes between cosine span stations."""
+    root = 8 / (np.pi * aspect_ratio)  # S = π b c0 / 4 with b = 2
+    y = np.cos(np.linspace(np.pi / 2, 0.0, n_span + 1))  # 0..1, fine at the tip
+    surfaces = []
+    for a, b in zip(y[:-1], y[1:], strict=True):
+        ca, cb = root * np.sqrt(1 - a**2), root * np.sqrt(1 - min(b, 1 - 1e-9) ** 2)
+        for sign in ((1.0,) if half else (1.0, -1.0)):
+            p_a, p_b = np.array([-ca / 2, sign * a, 0.0]), np.array([-cb / 2, sign * b, 0.0])
+            ends = (p_a, ca, p_b, cb) if sign > 0 else (p_b, cb, p_a, ca)
+            surfaces.append(("wing", surface_boxes(*ends, [0.0, 1.0], divisions(n_chord))))
+    return lattice_of(surfaces), np.pi * 2 * root / 4
+
+
+def _lift_slope(lattice, area, xz_symmetry=False):
+    delta_cp = np.linalg.solve(aic(lattice, 0.0, xz_symmetry), -lattice.normal[:, 2])  # w/U = −α N_z, α = 1
+    return (2 if xz_symmetry else 1) * np.sum(delta_cp * lattice.area * lattice.normal[:, 2]) / area
+
+
+def test_elliptic_wing_against_jones() -> None:
+    """AR 8: CLα = 2π A / (E A + 2) with Jones' edge factor E = semi-perimeter / span (R. T. Jones,
+    NACA TN 817, 1941), which corrects Prandtl's lifting line (E = 1) for the chord; within 1 % with
+    16 chordwise boxes (4.867 against 4.891; 4 and 8 boxes give 4.82, the lattice converges chordwise)."""
+    aspect_ratio = 8.0
+    lattice, area = _elliptic_wing(aspect_ratio, 40, 16, half=False)
+    minor = 4 / (np.pi * aspect_ratio)  # half root chord, semi-axis along x
+    h = ((1 - minor) / (1 + minor)) ** 2
+    perimeter = np.pi * (1 + minor) * (1 + 3 * h / (10 + np.sqrt(4 - 3 * h)))  # Ramanujan
+    jones = 2 * np.pi * aspect_ratio / (perimeter / 2 / 2 * aspect_ratio + 2)
+    assert _lift_slope(lattice, area) == pytest.approx(jones, rel=0.01)
+    assert _lift_slope(lattice, area) < 2 * np.pi * aspect_ratio / (aspect_ratio + 2)  # below lifting line
+
+
+def test_xz_symmetry_equals_the_full_span() -> None:
+    half, area = _elliptic_wing(8.0, 20, 4, half=True)
+    full, _ = _elliptic_wing(8.0, 20, 4, half=False)
+    assert _lift_slope(half, area, xz_symmetry=True) == pytest.approx(_lift_slope(full, area), rel=1e-10)
