@@ -12,7 +12,6 @@ from aerotailor.errors import InputError
 
 # sub-commands a later issue delivers: name -> what delivers it
 PENDING = {
-    "aero": "issue #5 (vortex- and doublet-lattice aerodynamics)",
     "trim": "issue #6 (elastic and rigid trim)",
 }
 
@@ -146,6 +145,56 @@ def _glider_modes(args: argparse.Namespace) -> None:
         print(f"  {f:8.3f} Hz  {name}")
 
 
+def _aero(args: argparse.Namespace) -> None:
+    import numpy as np
+
+    from aerotailor.aero.derivatives import rigid_derivatives
+    from aerotailor.aero.glider_lattice import glider_lattice
+    from aerotailor.aero.vlm import aic
+    from aerotailor.geometry.config import load_config
+    from aerotailor.geometry.lifting_surface import wing_planform
+    from aerotailor.post.aero_plots import pressure_figure
+    from aerotailor.post.files import save_figure, write_json
+
+    if args.source is not None:
+        _pending_with("aero", "CAERO1 lattices of Nastran decks")
+    if any(k != 0 for k in args.k):
+        _pending_with("aero", "the doublet lattice for k > 0")
+    if not 0 <= args.mach < 1:
+        raise InputError(f"--mach {args.mach}: the lattice is subsonic, 0 <= M < 1")
+    config = load_config(args.config)
+    lattice, groups = glider_lattice(config)
+    ajj = aic(lattice, args.mach)
+    planform = wing_planform(config)
+    point = np.array([config["wing"]["quarter_chord_x_m"], 0.0, config["wing"]["root_z_m"]])
+    derivatives = rigid_derivatives(lattice, ajj, point, planform["wing_area_m2"], planform["mac_m"])
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(out / "aic.npz", Ajj=ajj, corners=lattice.corners, normal=lattice.normal,
+                        collocation=lattice.collocation, area=lattice.area, groups=groups, mach=args.mach)
+    figure = pressure_figure(lattice, derivatives["delta_cp_alpha"] * np.pi / 180,
+                             f"G18, rigid incidence: Δcp per degree of α, Mach {args.mach}", "Δcp per degree")
+    save_figure(out / "pressure_alpha.png", figure)
+    data = {"method": "vortex lattice (steady, k = 0)", "mach": args.mach, "n_boxes": lattice.n,
+            "groups": {name: int((groups == name).sum()) for name in np.unique(groups)},
+            "reference": {"area_m2": planform["wing_area_m2"], "chord_m": planform["mac_m"],
+                          "point_m": point.tolist(), "span_m": planform["span_m"]},
+            "derivatives": {k: v for k, v in derivatives.items() if not k.startswith("delta")},
+            "units": "per rad; q as q̂ = q c_ref / (2U); CM nose-up about the reference point",
+            "convention": "w/U = Ajj Δcp at the 3/4-chord points (Nastran AJJ), Δcp along the box normals",
+            "files": {"aic": "aic.npz", "png": "pressure_alpha.png"}}
+    write_json(out / "results.json", data)
+    d = data["derivatives"]
+    print(f"G18 lattice, {lattice.n} boxes, Mach {args.mach}: CL_alpha {d['CL_alpha']:.3f}/rad, "
+          f"CM_alpha {d['CM_alpha']:.3f}/rad, CL_q {d['CL_q']:.3f}, CM_q {d['CM_q']:.3f} (q̂ = q c/2U)")
+    print(f"wrote {out / 'results.json'}, aic.npz, pressure_alpha.png")
+
+
+def _pending_with(name: str, what: str) -> None:
+    print(f"aerotailor {name}: {what} not available yet; delivered by issue #5", file=sys.stderr)
+    raise SystemExit(2)
+
+
 def _modes(args: argparse.Namespace) -> None:
     if args.n is not None and args.n < 1:
         raise InputError(f"--n {args.n}: the number of modes must be >= 1")
@@ -205,7 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", type=Path, help="glider TOML (default: the built-in G18)")
     p.add_argument("--mach", type=float, required=True, help="Mach number")
     p.add_argument("--k", type=float, nargs="*", default=[], help="reduced frequencies k = ω c_ref/(2U)")
-    p.set_defaults(run=_pending("aero"))
+    p.set_defaults(run=_aero)
 
     p = add("trim", "elastic and rigid longitudinal trim over a speed range (km/h)")
     p.add_argument("--config", type=Path, help="glider TOML (default: the built-in G18)")

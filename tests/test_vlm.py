@@ -74,3 +74,37 @@ def test_xz_symmetry_equals_the_full_span() -> None:
     half, area = _elliptic_wing(8.0, 20, 4, half=True)
     full, _ = _elliptic_wing(8.0, 20, 4, half=False)
     assert _lift_slope(half, area, xz_symmetry=True) == pytest.approx(_lift_slope(full, area), rel=1e-10)
+
+
+def test_glider_derivatives_and_reference_point(tmp_path) -> None:
+    """The G18 lattice: CL_alpha between the wing's lifting-surface and lifting-line values plus the
+    tail's share, a stable CM_alpha, and the reference-point identities CM_α(x + Δx) = CM_α(x) +
+    CL_α Δx/c and CL_q(x + Δx) = CL_q(x) − 2 CL_α Δx/c (pitch about a shifted point adds incidence)."""
+    import json
+
+    from aerotailor.aero.derivatives import rigid_derivatives
+    from aerotailor.aero.glider_lattice import glider_lattice
+    from aerotailor.cli import main
+    from aerotailor.geometry.config import load_config
+    from aerotailor.geometry.lifting_surface import wing_planform
+
+    config = load_config()
+    lattice, groups = glider_lattice(config)
+    assert {"flap_left", "flap_right", "aileron_left", "aileron_right", "elevator", "rudder"} <= set(groups)
+    planform = wing_planform(config)
+    area, chord = planform["wing_area_m2"], planform["mac_m"]
+    ajj = aic(lattice, 0.0)
+    base = rigid_derivatives(lattice, ajj, np.array([0.205, 0.0, 0.0]), area, chord)
+    shifted = rigid_derivatives(lattice, ajj, np.array([0.705, 0.0, 0.0]), area, chord)
+    lifting_line = 2 * np.pi * planform["aspect_ratio"] / (planform["aspect_ratio"] + 2)
+    assert 0.9 * lifting_line < base["CL_alpha"] < 1.15 * lifting_line
+    assert base["CM_alpha"] < 0
+    assert shifted["CM_alpha"] == pytest.approx(base["CM_alpha"] + base["CL_alpha"] * 0.5 / chord, rel=1e-10)
+    assert shifted["CL_q"] == pytest.approx(base["CL_q"] - 2 * base["CL_alpha"] * 0.5 / chord, rel=1e-10)
+    assert main(["aero", "--mach", "0.1", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "results.json").read_text())
+    assert {"CL_alpha", "CM_alpha", "CL_q"} <= set(data["derivatives"])
+    assert (tmp_path / "aic.npz").is_file() and (tmp_path / "pressure_alpha.png").is_file()
+    with pytest.raises(SystemExit) as stop:
+        main(["aero", "--mach", "0.1", "--k", "0.1", "--out", str(tmp_path)])
+    assert stop.value.code == 2

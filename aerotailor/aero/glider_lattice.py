@@ -1,0 +1,66 @@
+"""The glider's aerodynamic lattice: wing (through the fuselage to the centre line), horizontal tail and fin
+as CAERO1-like surfaces between planform stations and control-surface span ends, with a chordwise box
+line on each hinge, so that the boxes aft of it form the control surface's group (as AESURF/AELIST)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aerotailor.aero.lattice import Lattice, divisions, lattice_of, surface_boxes
+from aerotailor.geometry.lifting_surface import LiftingSurface, fin_surface, htail_surface, wing_surface
+
+BOXES = {"wing": (6, 0.25), "htail": (5, 0.1), "fin": (5, 0.1)}  # chordwise boxes, spanwise box width (m)
+
+
+def _chord_fractions(n: int, hinge: float | None) -> np.ndarray:
+    if hinge is None:
+        return divisions(n)
+    n_aft = max(1, int(round(n * (1 - hinge))))
+    return np.r_[np.linspace(0.0, hinge, n - n_aft + 1), np.linspace(hinge, 1.0, n_aft + 1)[1:]]
+
+
+def _surface_lattice(surface: LiftingSurface, name: str, start: float) -> tuple[list, list[str]]:
+    n_chord, width = BOXES[name]
+    s0, s1 = start, surface.stations[-1] if not surface.vertical else surface.structure_span[1]
+    if surface.vertical:
+        s0 = surface.structure_span[0]
+    keys = [s0, s1] + [s for s in surface.stations if s0 < s < s1]
+    for control in surface.controls:
+        keys += [max(control.span[0], s0), control.span[1]]
+    keys = np.unique(np.round(np.clip(keys, s0, s1), 9))
+    parts, groups = [], []
+    for a, b in zip(keys[:-1], keys[1:], strict=True):
+        mid = 0.5 * (a + b)
+        control = next((c for c in surface.controls if c.span[0] - 1e-9 <= mid <= c.span[1] + 1e-9), None)
+        hinge = control.hinge if control else None
+        n_span = max(1, int(np.ceil((b - a) / width - 1e-9)))
+        ends = []
+        for s in (a, b):  # the flat planform: twist and camber enter as normalwash
+            x_le = float(surface.leading_edge_x(np.array(s)))
+            if surface.vertical:
+                le = np.array([x_le, 0.0, s])
+            else:
+                le = np.array([x_le, -s if surface.mirror else s,
+                               float(np.interp(abs(s), surface.stations, surface.reference_z))])
+            ends.append((le, float(surface.chord(np.array(s)))))
+        (p_a, c_a), (p_b, c_b) = ends
+        if surface.mirror:  # keep box corner 1 inboard of corner 4 seen from above: order by y ascending
+            (p_a, c_a), (p_b, c_b) = (p_b, c_b), (p_a, c_a)
+        chord = _chord_fractions(n_chord, hinge)
+        corners = surface_boxes(p_a, c_a, p_b, c_b, divisions(n_span), chord)
+        aft = np.tile(chord[:-1] >= (hinge if hinge is not None else 2.0) - 1e-12, n_span)
+        parts.append((name, corners))
+        groups += [control.name if (control and is_aft) else name for is_aft in aft]
+    return parts, groups
+
+
+def glider_lattice(config: dict) -> tuple[Lattice, np.ndarray]:
+    """The lattice and the group (surface or control-surface name) of every box."""
+    parts, groups = [], []
+    for surface, name, start in ((wing_surface(config, mirror=True), "wing", 0.0), (wing_surface(config), "wing", 0.0),
+                                 (htail_surface(config), "htail", -config["htail"]["span_m"] / 2),
+                                 (fin_surface(config), "fin", 0.0)):
+        p, g = _surface_lattice(surface, name, start)
+        parts += p
+        groups += g
+    return lattice_of(parts), np.array(groups)
