@@ -156,36 +156,50 @@ def _aero(args: argparse.Namespace) -> None:
     from aerotailor.post.aero_plots import pressure_figure
     from aerotailor.post.files import save_figure, write_json
 
-    if args.source is not None:
-        _pending_with("aero", "CAERO1 lattices of Nastran decks")
     if any(k != 0 for k in args.k):
         _pending_with("aero", "the doublet lattice for k > 0")
     if not 0 <= args.mach < 1:
         raise InputError(f"--mach {args.mach}: the lattice is subsonic, 0 <= M < 1")
-    config = load_config(args.config)
-    lattice, groups = glider_lattice(config)
-    ajj = aic(lattice, args.mach)
-    planform = wing_planform(config)
-    point = np.array([config["wing"]["quarter_chord_x_m"], 0.0, config["wing"]["root_z_m"]])
-    derivatives = rigid_derivatives(lattice, ajj, point, planform["wing_area_m2"], planform["mac_m"])
+    symmetric = False
+    if args.source is not None:
+        from aerotailor.nastran.aero_reader import read_lattice, symmetric_part
+
+        lattice, reference = read_lattice(args.source)
+        symmetric = reference.symmetric_xz == 1
+        if reference.symmetric_xz == -1:
+            raise InputError(f"{args.source}: antisymmetric AESYMXZ: rigid CL and CM vanish; not computed")
+        if symmetric:
+            lattice = symmetric_part(lattice)
+        groups = np.array([lattice.names[i] for i in lattice.surface])
+        point, area, chord, span = reference.point, reference.area, reference.chord, reference.span
+        title = Path(args.source).name
+    else:
+        config = load_config(args.config)
+        lattice, groups = glider_lattice(config)
+        planform = wing_planform(config)
+        point = np.array([config["wing"]["quarter_chord_x_m"], 0.0, config["wing"]["root_z_m"]])
+        area, chord, span = planform["wing_area_m2"], planform["mac_m"], planform["span_m"]
+        title = "G18"
+    ajj = aic(lattice, args.mach, xz_symmetry=symmetric)
+    derivatives = rigid_derivatives(lattice, ajj, point, area, chord)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(out / "aic.npz", Ajj=ajj, corners=lattice.corners, normal=lattice.normal,
                         collocation=lattice.collocation, area=lattice.area, groups=groups, mach=args.mach)
     figure = pressure_figure(lattice, derivatives["delta_cp_alpha"] * np.pi / 180,
-                             f"G18, rigid incidence: Δcp per degree of α, Mach {args.mach}", "Δcp per degree")
+                             f"{title}, rigid incidence: Δcp per degree of α, Mach {args.mach}", "Δcp per degree")
     save_figure(out / "pressure_alpha.png", figure)
     data = {"method": "vortex lattice (steady, k = 0)", "mach": args.mach, "n_boxes": lattice.n,
             "groups": {name: int((groups == name).sum()) for name in np.unique(groups)},
-            "reference": {"area_m2": planform["wing_area_m2"], "chord_m": planform["mac_m"],
-                          "point_m": point.tolist(), "span_m": planform["span_m"]},
+            "reference": {"area": area, "chord": chord, "point": point.tolist(), "span": span,
+                          "xz_symmetric": symmetric, "units": "the deck's (m for the glider)"},
             "derivatives": {k: v for k, v in derivatives.items() if not k.startswith("delta")},
             "units": "per rad; q as q̂ = q c_ref / (2U); CM nose-up about the reference point",
             "convention": "w/U = Ajj Δcp at the 3/4-chord points (Nastran AJJ), Δcp along the box normals",
             "files": {"aic": "aic.npz", "png": "pressure_alpha.png"}}
     write_json(out / "results.json", data)
     d = data["derivatives"]
-    print(f"G18 lattice, {lattice.n} boxes, Mach {args.mach}: CL_alpha {d['CL_alpha']:.3f}/rad, "
+    print(f"{title} lattice, {lattice.n} boxes, Mach {args.mach}: CL_alpha {d['CL_alpha']:.3f}/rad, "
           f"CM_alpha {d['CM_alpha']:.3f}/rad, CL_q {d['CL_q']:.3f}, CM_q {d['CM_q']:.3f} (q̂ = q c/2U)")
     print(f"wrote {out / 'results.json'}, aic.npz, pressure_alpha.png")
 

@@ -108,3 +108,21 @@ def test_glider_derivatives_and_reference_point(tmp_path) -> None:
     with pytest.raises(SystemExit) as stop:
         main(["aero", "--mach", "0.1", "--k", "0.1", "--out", str(tmp_path)])
     assert stop.value.code == 2
+
+
+def test_ha200ad_rigid_derivatives_against_nastran(validation_dir) -> None:
+    """HA200AD (30° forward-swept wing, canard, fin; half model, symmetric, Mach 0.9; NX Nastran .f06):
+    the rigid (unsplined) CZ and CMY per ANGLEA and PITCH printed in the stability-derivative table, in
+    Nastran's reference axes (x forward, z down: CZ = −CL) about the AEROS reference point."""
+    from aerotailor.aero.derivatives import rigid_derivatives
+    from aerotailor.nastran.aero_reader import read_lattice, symmetric_part
+
+    lattice, reference = read_lattice(validation_dir / "sol144_ha200ad_aerobeam_fsw" / "aerobeam.bdf")
+    assert reference.symmetric_xz == 1 and lattice.n == 2 * 4 + 8 * 4 + 4 * 4
+    part = symmetric_part(lattice)
+    d = rigid_derivatives(part, aic(part, 0.9, xz_symmetry=True), reference.point, reference.area, reference.chord)
+    # aerobeam.f06, subcase 1, N O N - D I M E N S I O N A L  S T A B I L I T Y ... RIGID UNSPLINED
+    assert -d["CL_alpha"] == pytest.approx(-2.535487, rel=1e-5)
+    assert d["CM_alpha"] == pytest.approx(-1.435465, rel=1e-5)
+    assert -d["CL_q"] == pytest.approx(-6.037141, rel=1e-5)
+    assert d["CM_q"] == pytest.approx(-4.976997, rel=1e-5)

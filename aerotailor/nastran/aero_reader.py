@@ -1,0 +1,71 @@
+"""Lifting-surface lattices of Nastran decks: CAERO1 boxes (NSPAN/NCHORD or AEFACT LSPAN/LCHORD, CP
+systems through pyNastran) and the AEROS reference chord, span, area and point (origin of RCSID)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pyNastran.bdf.bdf import BDF
+
+from aerotailor.aero.lattice import Lattice, divisions, lattice_of, surface_boxes
+from aerotailor.errors import InputError
+from aerotailor.nastran.structure_reader import load_bdf
+
+SUPPORTED = {"CAERO1", "PAERO1"}
+
+
+@dataclass
+class AeroReference:
+    area: float
+    chord: float
+    span: float
+    point: np.ndarray  # basic
+    symmetric_xz: int  # +1 symmetric, −1 antisymmetric, 0 none (first subcase's AESYMXZ, else AEROS SYMXZ)
+
+
+def _fractions(count: int, aefact, where: str) -> np.ndarray:
+    if aefact is None or aefact == 0:
+        return divisions(count)
+    values = np.asarray(aefact.fractions, dtype=float)
+    if values[0] != 0 or values[-1] != 1 or np.any(np.diff(values) <= 0):
+        raise InputError(f"{where}: AEFACT {aefact.sid} must rise from 0.0 to 1.0")
+    return values
+
+
+def read_lattice(path: str | Path, model: BDF | None = None) -> tuple[Lattice, AeroReference]:
+    model = model or load_bdf(path)
+    unsupported = sorted({c.type for c in model.caeros.values()} - SUPPORTED)
+    if unsupported:
+        raise InputError(f"{path}: aerodynamic cards {', '.join(unsupported)} are not supported (CAERO1 only)")
+    if not model.caeros:
+        raise InputError(f"{path}: no CAERO1 card, so no lattice")
+    surfaces = []
+    for eid, caero in sorted(model.caeros.items()):
+        p1, _, _, p4 = caero.get_points()
+        where = f"{path}: CAERO1 {eid}"
+        span = _fractions(caero.nspan, caero.lspan_ref, where)
+        chord = _fractions(caero.nchord, caero.lchord_ref, where)
+        surfaces.append((f"CAERO1 {eid}", surface_boxes(p1, caero.x12, p4, caero.x43, span, chord)))
+    aeros = model.aeros
+    if aeros is None:
+        raise InputError(f"{path}: no AEROS card (reference chord, span, area and point)")
+    symmetry = {"SYMMETRIC": 1, "ANTISYMMETRIC": -1, "ASYMMETRIC": 0}
+    found = int(aeros.sym_xz or 0)
+    for subcase in sorted(model.case_control_deck.subcases) if model.case_control_deck else []:
+        try:
+            found = symmetry[str(model.case_control_deck.subcases[subcase].get_parameter("AESYMXZ")[0]).upper()]
+            break
+        except KeyError:
+            continue
+    point = np.asarray(model.coords[aeros.rcsid].origin, dtype=float) if aeros.rcsid else np.zeros(3)
+    return lattice_of(surfaces), AeroReference(float(aeros.sref), float(aeros.cref), float(aeros.bref), point, found)
+
+
+def symmetric_part(lattice: Lattice) -> Lattice:
+    """The boxes that carry load in xz-symmetric flow: a vertical surface in the plane y = 0 (a fin on a
+    half model) has its mirror image on itself and no symmetric loading, so it is left out."""
+    on_plane = (np.abs(lattice.normal[:, 2]) < 1e-6) & np.all(np.abs(lattice.corners[:, :, 1]) < 1e-9, axis=1)
+    keep = ~on_plane
+    return Lattice(lattice.corners[keep], lattice.surface[keep], lattice.names)
