@@ -16,39 +16,38 @@ import numpy as np
 from aerotailor.aero.lattice import Lattice
 
 EPSILON = 1e-5  # a j point this close to a vortex line gets no velocity from it (as PanelAero)
-X_AXIS = np.array([1.0, 0.0, 0.0])
+ROWS = 256  # j points per block
 
 
-def _segment(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Velocity (n_points, n_segments, 3) of unit-circulation straight vortex segments a → b."""
-    r1 = points[:, None, :] - a[None]
-    r2 = points[:, None, :] - b[None]
-    cross = np.cross(r1, r2)
-    cross2 = np.einsum("ijk,ijk->ij", cross, cross)
-    n1, n2 = np.linalg.norm(r1, axis=2), np.linalg.norm(r2, axis=2)
-    r0 = (b - a)[None]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factor = np.einsum("ijk,ijk->ij", r0, r1 / n1[..., None] - r2 / n2[..., None]) / (4 * np.pi * cross2)
-    factor[(n1 < EPSILON) | (n2 < EPSILON) | (np.sqrt(cross2) < EPSILON)] = 0.0
-    return cross * factor[..., None]
-
-
-def _trailing(points: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Velocity of unit-circulation semi-infinite vortex lines from a to +∞ along x:
-    (e × r)/|e × r|² (1 + e·r/|r|) / 4π."""
-    r = points[:, None, :] - a[None]
-    cross = np.cross(X_AXIS, r)
-    cross2 = np.einsum("ijk,ijk->ij", cross, cross)
-    norm = np.linalg.norm(r, axis=2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factor = (1 + r[..., 0] / norm) / (4 * np.pi * cross2)
-    factor[(norm < EPSILON) | (np.sqrt(cross2) < EPSILON)] = 0.0
-    return cross * factor[..., None]
-
-
-def horseshoe_velocities(points: np.ndarray, p1: np.ndarray, p3: np.ndarray) -> np.ndarray:
-    """Velocity (n_points, n_boxes, 3) of unit horseshoes: from +∞ to p1, p1 → p3, p3 to +∞."""
-    return _segment(points, p1, p3) + _trailing(points, p3) - _trailing(points, p1)
+def horseshoe_normalwash(points: np.ndarray, normals: np.ndarray, p1: np.ndarray, p3: np.ndarray) -> np.ndarray:
+    """Normal velocity (n_points, n_boxes) at ``points`` (normals ``normals``) of unit horseshoes: from +∞
+    along x to p1, p1 → p3, p3 to +∞. Segment a → b: (r1 × r2) r0·(r1/|r1| − r2/|r2|) / (4π |r1 × r2|²);
+    semi-infinite line from a along e = x: (e × r)(1 + e·r/|r|) / (4π |e × r|²), r from a. Component
+    arrays, in row blocks, so that the temporaries stay small."""
+    out = np.empty((len(points), len(p1)))
+    r0 = p3 - p1
+    for start in range(0, len(points), ROWS):
+        rows = slice(start, start + ROWS)
+        px, py, pz = (points[rows, i, None] for i in range(3))
+        nx, ny, nz = (normals[rows, i, None] for i in range(3))
+        r1x, r1y, r1z = px - p1[:, 0], py - p1[:, 1], pz - p1[:, 2]
+        r2x, r2y, r2z = px - p3[:, 0], py - p3[:, 1], pz - p3[:, 2]
+        n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+        n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+        cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
+        cross2 = cx * cx + cy * cy + cz * cz
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bound = (r0[:, 0] * (r1x / n1 - r2x / n2) + r0[:, 1] * (r1y / n1 - r2y / n2)
+                     + r0[:, 2] * (r1z / n1 - r2z / n2)) / (4 * np.pi * cross2)
+            bound[(n1 < EPSILON) | (n2 < EPSILON) | (cross2 < EPSILON**2)] = 0.0
+            d1, d3 = r1y * r1y + r1z * r1z, r2y * r2y + r2z * r2z
+            leg1 = (1 + r1x / n1) / (4 * np.pi * d1)  # from p1 to +∞; the horseshoe runs it backwards
+            leg3 = (1 + r2x / n2) / (4 * np.pi * d3)
+            leg1[(n1 < EPSILON) | (d1 < EPSILON**2)] = 0.0
+            leg3[(n2 < EPSILON) | (d3 < EPSILON**2)] = 0.0
+        # e × r = (0, −r_z, r_y)
+        out[rows] = (nx * cx + ny * cy + nz * cz) * bound + (nz * r2y - ny * r2z) * leg3 - (nz * r1y - ny * r1z) * leg1
+    return out
 
 
 def downwash_matrix(lattice: Lattice, mach: float = 0.0, xz_symmetry: bool = False) -> np.ndarray:
@@ -58,11 +57,11 @@ def downwash_matrix(lattice: Lattice, mach: float = 0.0, xz_symmetry: bool = Fal
         raise ValueError(f"Mach {mach}: the vortex lattice is for subsonic flow, 0 <= M < 1")
     stretch = np.array([1.0 / np.sqrt(1 - mach**2), 1.0, 1.0])
     points, p1, p3 = lattice.collocation * stretch, lattice.p1 * stretch, lattice.p3 * stretch
-    velocity = horseshoe_velocities(points, p1, p3)
+    normalwash = horseshoe_normalwash(points, lattice.normal, p1, p3)
     if xz_symmetry:
         mirror = np.array([1.0, -1.0, 1.0])
-        velocity = velocity + horseshoe_velocities(points, p3 * mirror, p1 * mirror)
-    return np.einsum("jkc,jc->jk", velocity, lattice.normal)
+        normalwash += horseshoe_normalwash(points, lattice.normal, p3 * mirror, p1 * mirror)
+    return normalwash
 
 
 def aic(lattice: Lattice, mach: float = 0.0, xz_symmetry: bool = False) -> np.ndarray:
