@@ -1,0 +1,59 @@
+"""Surface spline (infinite plate, as Nastran's SPLINE1; Harder & Desmarais, J. Aircraft 9(2), 1972):
+the out-of-plane displacement of the structural grids of a spline, w(x, y) = a0 + a1 x + a2 y
++ Σ F_i r_i² ln r_i², in the spline plane's coordinates, interpolated to the aerodynamic points with
+its x slope. Its matrices map grid displacements to box displacements (G_ks, at the force points) and to
+box slopes (D_js, at the j points, the steady normalwash w/U = ∂w/∂x); forces go back by the transposes,
+which conserves the total force and moment (the spline reproduces constant and linear fields).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aerotailor.errors import InputError
+
+
+def _kernel(dx: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """r² ln r² and its x derivative 2 dx (ln r² + 1), zero at r = 0."""
+    r2 = dx * dx + dy * dy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log = np.where(r2 > 0, np.log(r2), 0.0)
+    return r2 * log, np.where(r2 > 0, 2 * dx * (log + 1), 0.0)
+
+
+class SurfaceSpline:
+    """Infinite-plate spline through structural points (n_s, 3) in a plane with in-plane axes ``axes``
+    (2, 3: the x axis of the flow first) and the normal; ``regularization`` adds flexibility (ε I)."""
+
+    def __init__(self, structure: np.ndarray, origin: np.ndarray, axes: np.ndarray, regularization: float = 0.0):
+        self.origin = np.asarray(origin, float)
+        self.axes = np.asarray(axes, float)
+        self.normal = np.cross(self.axes[0], self.axes[1])
+        local = (np.asarray(structure, float) - self.origin) @ self.axes.T
+        n = len(local)
+        if n < 3 or np.linalg.matrix_rank(np.column_stack([np.ones(n), local])) < 3:
+            raise InputError(f"spline: its {n} structural grids lie on a line; at least three not in a line "
+                             "are needed")
+        k, _ = _kernel(local[:, 0, None] - local[None, :, 0], local[:, 1, None] - local[None, :, 1])
+        basis = np.column_stack([np.ones(n), local])
+        system = np.zeros((n + 3, n + 3))
+        system[:3, 3:] = basis.T
+        system[3:, :3] = basis
+        system[3:, 3:] = k + regularization * np.eye(n)
+        self.local = local
+        self._inverse = np.linalg.inv(system)[:, 3:]  # coefficients [a; F] per unit grid displacement
+
+    def _rows(self, points: np.ndarray, slope: bool) -> np.ndarray:
+        local = (np.asarray(points, float) - self.origin) @ self.axes.T
+        k, dk = _kernel(local[:, 0, None] - self.local[None, :, 0], local[:, 1, None] - self.local[None, :, 1])
+        if slope:
+            return np.column_stack([np.zeros(len(local)), np.ones(len(local)), np.zeros(len(local)), dk])
+        return np.column_stack([np.ones(len(local)), local, k])
+
+    def displacement_matrix(self, points: np.ndarray) -> np.ndarray:
+        """G (n_points, n_s): w at ``points`` from the grids' normal displacements."""
+        return self._rows(points, slope=False) @ self._inverse
+
+    def slope_matrix(self, points: np.ndarray) -> np.ndarray:
+        """∂w/∂x (along the first axis) at ``points`` from the grids' normal displacements."""
+        return self._rows(points, slope=True) @ self._inverse

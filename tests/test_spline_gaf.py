@@ -1,0 +1,68 @@
+"""Surface spline (infinite plate) and steady generalised aerodynamic forces."""
+
+import numpy as np
+import pytest
+
+from aerotailor.aero.derivatives import rigid_derivatives
+from aerotailor.aero.gaf import force_points, steady_generalized_forces
+from aerotailor.aero.lattice import divisions, lattice_of, surface_boxes
+from aerotailor.aero.spline import SurfaceSpline
+from aerotailor.aero.vlm import aic
+
+AXES = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def _wing():
+    boxes = surface_boxes([0.0, 0.0, 0.0], 1.0, [0.3, 5.0, 0.0], 0.5, divisions(12), divisions(5))
+    return lattice_of([("wing", boxes)])
+
+
+def _structure(n: int = 7) -> np.ndarray:
+    """Structural grids over the planform (a spar-and-rib layout, not on the boxes)."""
+    y = np.linspace(0.0, 5.0, n)
+    points = []
+    for yi in y:
+        le, chord = 0.06 * yi, 1.0 - 0.1 * yi
+        for f in (0.15, 0.45, 0.75):
+            points.append([le + f * chord, yi, 0.0])
+    return np.array(points)
+
+
+def test_spline_reproduces_linear_fields_and_conserves_loads() -> None:
+    lattice, structure = _wing(), _structure()
+    spline = SurfaceSpline(structure, np.zeros(3), AXES)
+    g = spline.displacement_matrix(force_points(lattice))
+    d = spline.slope_matrix(lattice.collocation)
+    w = 0.3 + 0.7 * structure[:, 0] - 0.2 * structure[:, 1]
+    np.testing.assert_allclose(g @ w, 0.3 + 0.7 * force_points(lattice)[:, 0] - 0.2 * force_points(lattice)[:, 1],
+                               atol=1e-12)
+    np.testing.assert_allclose(d @ w, 0.7, atol=1e-12)
+    forces = np.random.default_rng(1).standard_normal(lattice.n)  # box forces along z
+    grid_forces = g.T @ forces
+    assert grid_forces.sum() == pytest.approx(forces.sum(), abs=1e-11)
+    for axis in (0, 1):  # moments about the x and y axes through the origin
+        assert grid_forces @ structure[:, axis] == pytest.approx(forces @ force_points(lattice)[:, axis], abs=1e-11)
+
+
+def test_collinear_grids_are_an_error() -> None:
+    from aerotailor import InputError
+
+    with pytest.raises(InputError, match="lie on a line"):
+        SurfaceSpline(np.column_stack([np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]), np.zeros(3), AXES)
+
+
+def test_rigid_mode_gaf_equal_the_rigid_derivatives() -> None:
+    """Heave and pitch as modes through the spline: steady Q_hh has zero heave column, and the pitch column
+    holds CL_α S (heave row) and CM_α S c (pitch row) of the lattice's own rigid derivatives."""
+    lattice, structure = _wing(), _structure()
+    spline = SurfaceSpline(structure, np.zeros(3), AXES)
+    g = spline.displacement_matrix(force_points(lattice))
+    d = spline.slope_matrix(lattice.collocation)
+    x0, area, chord = 0.25, float(lattice.area.sum()), 0.75
+    shapes = np.column_stack([np.ones(len(structure)), -(structure[:, 0] - x0)])  # heave up, pitch nose-up
+    ajj = aic(lattice)
+    q = steady_generalized_forces(lattice, ajj, g, d, shapes)
+    reference = rigid_derivatives(lattice, ajj, np.array([x0, 0.0, 0.0]), area, chord)
+    np.testing.assert_allclose(q[:, 0], 0.0, atol=1e-10)
+    assert q[0, 1] == pytest.approx(reference["CL_alpha"] * area, rel=1e-10)
+    assert q[1, 1] == pytest.approx(reference["CM_alpha"] * area * chord, rel=1e-10)
