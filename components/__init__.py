@@ -1,6 +1,7 @@
 """OpenMDAO components and groups wrapping the aerotailor core (installed as ``aerotailor.components``)."""
 
+from aerotailor.components.gaf_comp import SteadyGAFComp
 from aerotailor.components.laminate_comp import LaminateComp
 from aerotailor.components.modal_comp import ModalComp
 
-__all__ = ["LaminateComp", "ModalComp"]
+__all__ = ["LaminateComp", "ModalComp", "SteadyGAFComp"]

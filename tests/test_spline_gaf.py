@@ -66,3 +66,31 @@ def test_rigid_mode_gaf_equal_the_rigid_derivatives() -> None:
     np.testing.assert_allclose(q[:, 0], 0.0, atol=1e-10)
     assert q[0, 1] == pytest.approx(reference["CL_alpha"] * area, rel=1e-10)
     assert q[1, 1] == pytest.approx(reference["CM_alpha"] * area * chord, rel=1e-10)
+
+
+def test_steady_gaf_component_partials() -> None:
+    """SteadyGAFComp on the wing: Qhh and the rigid columns against the core, analytic partials checked."""
+    import openmdao.api as om
+    from openmdao.utils.assert_utils import assert_check_partials
+
+    from aerotailor.aero.derivatives import normalwash_alpha
+    from aerotailor.aero.gaf import aerodynamic_work_matrix
+    from aerotailor.components import SteadyGAFComp
+
+    lattice, structure = _wing(), _structure(4)
+    spline = SurfaceSpline(structure, np.zeros(3), AXES)
+    g = spline.displacement_matrix(force_points(lattice))
+    d = spline.slope_matrix(lattice.collocation)
+    ajj = aic(lattice)
+    work = aerodynamic_work_matrix(lattice, ajj, g, d)
+    rigid = g.T @ (lattice.area * np.linalg.solve(ajj, normalwash_alpha(lattice)))[:, None]
+    shapes = np.random.default_rng(3).standard_normal((len(structure), 3)) * 0.01
+    problem = om.Problem()
+    problem.model.add_subsystem("gaf", SteadyGAFComp(work=work, rigid_forces=rigid, n_modes=3), promotes=["*"])
+    problem.setup(force_alloc_complex=True)
+    problem.set_val("mode_shapes", shapes, units="m")
+    problem.run_model()
+    np.testing.assert_allclose(problem.get_val("Qhh"), steady_generalized_forces(lattice, ajj, g, d, shapes),
+                               rtol=1e-12)
+    np.testing.assert_allclose(problem.get_val("f_rigid"), shapes.T @ rigid, rtol=1e-12)
+    assert_check_partials(problem.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-10)

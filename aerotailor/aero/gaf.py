@@ -4,7 +4,9 @@
 
 with Φ_sh the modes' normal displacements at the spline grids, D_js and G_ks the spline's slope and
 displacement matrices (j points and force points: the boxes' quarter-chord midpoints). Q_hh[i, j] is the
-work of the pressures of mode j on the displacements of mode i (Nastran's QHH at k = 0, per q∞).
+work of the pressures of mode j on the displacements of mode i (Nastran's QHH at k = 0, per q∞). So
+Q_hh = Φᵀ W Φ with the constant W = G_ksᵀ diag(A) A_jj⁻¹ D_js; the rigid inputs (a unit angle of
+attack, a unit q̂) give the modal force columns f = Φᵀ G_ksᵀ diag(A) Δc_p(input).
 """
 
 from __future__ import annotations
@@ -17,9 +19,12 @@ def force_points(lattice) -> np.ndarray:
     return 0.5 * (lattice.p1 + lattice.p3)
 
 
+def aerodynamic_work_matrix(lattice, ajj: np.ndarray, g_force: np.ndarray, d_slope: np.ndarray) -> np.ndarray:
+    """W (n_s, n_s) = G_ksᵀ diag(A) A_jj⁻¹ D_js: Q_hh = Φᵀ W Φ for any modes Φ at the spline grids."""
+    return g_force.T @ (lattice.area[:, None] * np.linalg.solve(ajj, d_slope))
+
+
 def steady_generalized_forces(lattice, ajj: np.ndarray, g_force: np.ndarray, d_slope: np.ndarray,
                               shapes: np.ndarray) -> np.ndarray:
     """Q_hh (n_modes, n_modes) per q∞ from A_jj, the spline matrices and the modal normal displacements."""
-    normalwash = d_slope @ shapes
-    delta_cp = np.linalg.solve(ajj, normalwash)
-    return (g_force @ shapes).T @ (lattice.area[:, None] * delta_cp)
+    return shapes.T @ aerodynamic_work_matrix(lattice, ajj, g_force, d_slope) @ shapes
