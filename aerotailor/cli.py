@@ -182,6 +182,17 @@ def _aero(args: argparse.Namespace) -> None:
         title = "G18"
     ajj = aic(lattice, args.mach, xz_symmetry=symmetric)
     derivatives = rigid_derivatives(lattice, ajj, point, area, chord)
+    if args.source is None:
+        from aerotailor.aero.derivatives import coefficients
+        from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
+
+        zero = coefficients(lattice, np.linalg.solve(ajj, camber_and_twist(config, lattice, groups)), point,
+                            area, chord)
+        derivatives |= {"CL_0": zero["CL"], "CM_0": zero["Cm"]}
+        for name in ("elevator",):
+            unit = coefficients(lattice, np.linalg.solve(ajj, control_rotation(lattice, groups, name)), point,
+                                area, chord)
+            derivatives |= {f"CL_{name}": unit["CL"], f"CM_{name}": unit["Cm"]}
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(out / "aic.npz", Ajj=ajj, corners=lattice.corners, normal=lattice.normal,
@@ -194,7 +205,8 @@ def _aero(args: argparse.Namespace) -> None:
             "reference": {"area": area, "chord": chord, "point": point.tolist(), "span": span,
                           "xz_symmetric": symmetric, "units": "the deck's (m for the glider)"},
             "derivatives": {k: v for k, v in derivatives.items() if not k.startswith("delta")},
-            "units": "per rad; q as q̂ = q c_ref / (2U); CM nose-up about the reference point",
+            "units": "per rad (controls: trailing edge down); q as q̂ = q c_ref / (2U); CM nose-up about "
+                     "the reference point; *_0: incidence, washout and camber at α = 0",
             "convention": "w/U = Ajj Δcp at the 3/4-chord points (Nastran AJJ), Δcp along the box normals",
             "files": {"aic": "aic.npz", "png": "pressure_alpha.png"}}
     write_json(out / "results.json", data)

@@ -126,3 +126,22 @@ def test_ha200ad_rigid_derivatives_against_nastran(validation_dir) -> None:
     assert d["CM_alpha"] == pytest.approx(-1.435465, rel=1e-5)
     assert -d["CL_q"] == pytest.approx(-6.037141, rel=1e-5)
     assert d["CM_q"] == pytest.approx(-4.976997, rel=1e-5)
+
+
+def test_glider_rigid_level_flight_near_zero_alpha_and_elevator(tmp_path) -> None:
+    """DESIGN §5: the incidences are chosen so that the rigid G18 (525 kg, CG of the reference case)
+    trims in level flight at 145 km/h with α and elevator within ±0.5°: lift = weight and no moment about
+    the CG, from the lattice's CL_0, CL_α, CL_δe and the moments moved from the reference point."""
+    import json
+
+    from aerotailor.cli import main
+
+    assert main(["aero", "--mach", "0.12", "--out", str(tmp_path)]) == 0
+    d = json.loads((tmp_path / "results.json").read_text())["derivatives"]
+    speed, rho, area, chord = 145 / 3.6, 1.225, 11.09, 0.6583
+    lift = 525 * 9.81 / (0.5 * rho * speed**2 * area)
+    arm = (0.2886 - 0.205) / chord  # CG of the reference case (tests/test_glider.py) aft of the point
+    system = np.array([[d["CL_alpha"], d["CL_elevator"]],
+                       [d["CM_alpha"] + d["CL_alpha"] * arm, d["CM_elevator"] + d["CL_elevator"] * arm]])
+    alpha, elevator = np.degrees(np.linalg.solve(system, [lift - d["CL_0"], -(d["CM_0"] + d["CL_0"] * arm)]))
+    assert abs(alpha) < 0.5 and abs(elevator) < 0.5
