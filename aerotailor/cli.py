@@ -186,7 +186,7 @@ def _aero(args: argparse.Namespace) -> None:
         from aerotailor.aero.derivatives import coefficients
         from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
 
-        zero = coefficients(lattice, np.linalg.solve(ajj, camber_and_twist(config, lattice, groups)), point,
+        zero = coefficients(lattice, np.linalg.solve(ajj, camber_and_twist(config, lattice)), point,
                             area, chord)
         derivatives |= {"CL_0": zero["CL"], "CM_0": zero["Cm"]}
         for name in ("elevator",):

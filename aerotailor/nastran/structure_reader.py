@@ -243,7 +243,7 @@ def read_structure(path: str | Path, model: BDF | None = None) -> StructuralMode
     beams = _read_beams(model, source, points, pidx)
     masses = _read_masses(model, source, points, pidx, dofs)
     springs = _read_springs(model, source, dofs)
-    rigid = _read_rigid(model, source, points, pidx, dofs)
+    rigid = _read_rigid(model, source, points, pidx)
 
     # ---- constraints
     spc_id = _subcase_value(model, "SPC")
@@ -326,7 +326,7 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
     return (*values, prop.mid_ref)
 
 
-def _offset_vector(model: BDF, points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
+def _offset_vector(points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
     vec = np.zeros(3) if vec is None else np.asarray(vec, dtype=float)
     if system == "G":
         return points.cd_axes[node].T @ vec
@@ -360,9 +360,9 @@ def _read_beams(model: BDF, source: str, points: Points, pidx) -> Beams:
             if elem.g0 is not None:
                 v = points.xyz[pidx([elem.g0], where)[0]] - points.xyz[nodes[0]]
             else:
-                v = _offset_vector(model, points, nodes[0], elem.x, offt[0], where)
-            wa = _offset_vector(model, points, nodes[0], elem.wa, offt[1], where)
-            wb = _offset_vector(model, points, nodes[1], elem.wb, offt[2], where)
+                v = _offset_vector(points, nodes[0], elem.x, offt[0], where)
+            wa = _offset_vector(points, nodes[0], elem.wa, offt[1], where)
+            wb = _offset_vector(points, nodes[1], elem.wb, offt[2], where)
             if elem.type == "CBEAM" and (getattr(elem, "sa", 0) or getattr(elem, "sb", 0)):
                 raise InputError(f"{where}: warping scalar points SA/SB are not supported")
         rows.append((eid, nodes, mat.e, mat.g, area, i1, i2, j, k1, k2, (mat.rho or 0.0) * area + nsm, v, wa, wb,
@@ -479,7 +479,7 @@ def _rigid_rows(points: Points, ind: int, dep: int) -> np.ndarray:
     return out
 
 
-def _read_rigid(model: BDF, source: str, points: Points, pidx, dofs) -> RigidLinks:
+def _read_rigid(model: BDF, source: str, points: Points, pidx) -> RigidLinks:
     links = RigidLinks()
 
     def add(eid, dep_dof, ind_dofs, coeffs):

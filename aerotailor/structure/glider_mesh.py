@@ -120,7 +120,7 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
     result = SurfaceMesh(component=component, stations=stations, front_column=n_nose, rear_column=n_nose + n_box)
     main_upper, main_lower, aft, webs = [], [], {}, {}
 
-    def web(j: int, lower_id: int, upper_id: int, lower_xyz, upper_xyz, hinge_point) -> np.ndarray:
+    def web(lower_id: int, upper_id: int, lower_xyz, upper_xyz, hinge_point) -> np.ndarray:
         t = np.linspace(0.0, 1.0, rows + 1)[1:-1, None]
         inner = lower_xyz + t * (upper_xyz - lower_xyz)
         if hinge_point is not None:
@@ -143,8 +143,8 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
             line = hinge_lines[control.name]
             if line.covers(s) and control.span[0] - 1e-9 <= s <= control.span[1] + 1e-9:
                 hinge_point = line.point(s)
-        webs[(j, "front")] = web(j, lower_ids[n_nose], upper_ids[n_nose], lower_xyz[n_nose], up[n_nose], None)
-        webs[(j, "rear")] = web(j, lower_ids[-1], upper_ids[-1], lower_xyz[-1], up[-1], hinge_point)
+        webs[(j, "front")] = web(lower_ids[n_nose], upper_ids[n_nose], lower_xyz[n_nose], up[n_nose], None)
+        webs[(j, "rear")] = web(lower_ids[-1], upper_ids[-1], lower_xyz[-1], up[-1], hinge_point)
         aft_f = np.linspace(f_rear, 1.0, n_aft + 1)
         aft_up = surface.section_points(s, aft_f, 1.0)
         aft_lo = surface.section_points(s, aft_f, -1.0)
@@ -159,7 +159,7 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
                 te = mesh.add_grids(aft_up[-1:])
                 u = np.concatenate([mesh.add_grids(aft_up[:-1]), te])
                 lw = np.concatenate([mesh.add_grids(aft_lo[:-1]), te])
-                nose = web(j, lw[0], u[0], aft_lo[0], aft_up[0], hinge_point)
+                nose = web(lw[0], u[0], aft_lo[0], aft_up[0], hinge_point)
                 aft[(j, who)] = (u, lw, nose)
                 line = hinge_lines[who]
                 if line.covers(s):
@@ -318,7 +318,8 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
         return {"web": "wing_web", "rib": "wing_rib", "control": "control_skin"}[region]
 
     def tail_zone(name: str):
-        return lambda s, region: f"{name}_{ {'skin': 'skin', 'web': 'web', 'rib': 'rib', 'control': 'skin'}[region]}"
+        """Tail zones do not change along the span; their control surfaces share the skin laminate."""
+        return lambda _s, region: f"{name}_{ {'skin': 'skin', 'web': 'web', 'rib': 'rib', 'control': 'skin'}[region]}"
 
     surfaces = {}
     for mirror in (False, True):
