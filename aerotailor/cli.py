@@ -209,11 +209,51 @@ def _aero(args: argparse.Namespace) -> None:
                      "the reference point; *_0: incidence, washout and camber at α = 0",
             "convention": "w/U = Ajj Δcp at the 3/4-chord points (Nastran AJJ), Δcp along the box normals",
             "files": {"aic": "aic.npz", "png": "pressure_alpha.png"}}
+    if args.modes:
+        if args.source is not None:
+            raise InputError("--modes: generalised forces need the glider's structure (no deck splines yet)")
+        data["generalized"] = _glider_gaf(args, config, lattice, groups, ajj, point, chord, out, title)
+        data["files"]["mode_png"] = "pressure_mode.png"
     write_json(out / "results.json", data)
     d = data["derivatives"]
     print(f"{title} lattice, {lattice.n} boxes, Mach {args.mach}: CL_alpha {d['CL_alpha']:.3f}/rad, "
           f"CM_alpha {d['CM_alpha']:.3f}/rad, CL_q {d['CL_q']:.3f}, CM_q {d['CM_q']:.3f} (q̂ = q c/2U)")
     print(f"wrote {out / 'results.json'}, aic.npz, pressure_alpha.png")
+
+
+def _glider_gaf(args, config, lattice, groups, ajj, point, chord, out: Path, title: str) -> dict:
+    """Steady generalised aerodynamic forces (per q∞) of the glider's first elastic modes, through the
+    surface splines, with the columns of unit α, q̂, elevator and the α = 0 incidence/camber; Δc_p PNG of
+    the first elastic mode."""
+    import numpy as np
+
+    from aerotailor.aero.derivatives import normalwash_alpha, normalwash_pitch_rate
+    from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
+    from aerotailor.aero.glider_spline import glider_splines
+    from aerotailor.post.aero_plots import pressure_figure
+    from aerotailor.post.files import save_figure
+    from aerotailor.structure.glider_model import build_glider
+    from aerotailor.structure.modes import normal_modes
+
+    glider = build_glider(args.config, args.mesh, out / "structure")
+    modes = normal_modes(glider.model, glider.model.n_modes or 30)
+    elastic = modes.shapes[:, modes.n_zero:modes.n_zero + args.modes]
+    g_kg, d_jg = glider_splines(glider.mesh, glider.model, lattice)
+    box_motion, slopes = g_kg @ elastic, d_jg @ elastic
+    pressures = np.linalg.solve(ajj, slopes)
+    work = box_motion.T @ (lattice.area[:, None] * pressures)
+    inputs = {"alpha": normalwash_alpha(lattice), "q_hat": normalwash_pitch_rate(lattice, point, chord),
+              "elevator": control_rotation(lattice, groups, "elevator"), "zero": camber_and_twist(config, lattice)}
+    columns = {name: (box_motion.T @ (lattice.area * np.linalg.solve(ajj, w))).tolist() for name, w in inputs.items()}
+    first = modes.n_zero
+    figure = pressure_figure(lattice, pressures[:, 0], f"{title}: Δcp of elastic mode {first + 1} "
+                             f"({modes.frequencies_hz[first]:.3g} Hz) per unit modal coordinate, steady", "Δcp")
+    save_figure(out / "pressure_mode.png", figure)
+    return {"Qhh_per_q": work.tolist(), "columns_per_q": columns,
+            "frequencies_hz": modes.frequencies_hz[modes.n_zero:modes.n_zero + args.modes].tolist(),
+            "mesh": args.mesh, "units": "m**3 (per unit modal coordinates, shapes mass-normalised to 1 kg)",
+            "note": "Q_hh[i, j]: work of mode j's pressures on mode i; columns: forces of unit α, q̂, "
+                    "elevator (rad) and of the α = 0 incidence/camber on each mode"}
 
 
 def _pending_with(name: str, what: str) -> None:
@@ -280,6 +320,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", type=Path, help="glider TOML (default: the built-in G18)")
     p.add_argument("--mach", type=float, required=True, help="Mach number")
     p.add_argument("--k", type=float, nargs="*", default=[], help="reduced frequencies k = ω c_ref/(2U)")
+    p.add_argument("--modes", type=int, default=0, help="generalised forces of the glider's first N elastic modes")
+    p.add_argument("--mesh", choices=mesh_choices, default="coarse", help="structural mesh for --modes")
     p.set_defaults(run=_aero)
 
     p = add("trim", "elastic and rigid longitudinal trim over a speed range (km/h)")

@@ -94,3 +94,28 @@ def test_steady_gaf_component_partials() -> None:
                                rtol=1e-12)
     np.testing.assert_allclose(problem.get_val("f_rigid"), shapes.T @ rigid, rtol=1e-12)
     assert_check_partials(problem.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-10)
+
+
+def test_glider_splines_carry_rigid_motion(tmp_path) -> None:
+    """The glider's structure-to-lattice splines: a rigid heave moves every box along its normal by N_z
+    and a nose-up pitch gives the slope −N_z, within 1 % (one spline plane per surface at its mean
+    dihedral, the boxes follow the kinks); ``aero --modes`` writes the generalised forces."""
+    import json
+
+    from aerotailor.aero.glider_lattice import glider_lattice
+    from aerotailor.aero.glider_spline import glider_splines
+    from aerotailor.cli import main
+    from aerotailor.structure.glider_model import build_glider
+    from aerotailor.structure.mass_properties import rigid_body_modes
+
+    glider = build_glider(None, "coarse", tmp_path / "structure")
+    lattice, _ = glider_lattice(glider.config)
+    g, d = glider_splines(glider.mesh, glider.model, lattice)
+    rigid = rigid_body_modes(glider.model.points, np.zeros(3))
+    np.testing.assert_allclose(g @ rigid[:, 2], lattice.normal[:, 2], atol=0.01)
+    np.testing.assert_allclose(d @ rigid[:, 2], 0.0, atol=1e-9)
+    np.testing.assert_allclose(d @ rigid[:, 4], -lattice.normal[:, 2], atol=0.01)
+    assert main(["aero", "--mach", "0.1", "--modes", "4", "--out", str(tmp_path / "aero")]) == 0
+    generalized = json.loads((tmp_path / "aero" / "results.json").read_text())["generalized"]
+    assert np.array(generalized["Qhh_per_q"]).shape == (4, 4)
+    assert set(generalized["columns_per_q"]) == {"alpha", "q_hat", "elevator", "zero"}

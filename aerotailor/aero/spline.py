@@ -34,6 +34,9 @@ class SurfaceSpline:
         if n < 3 or np.linalg.matrix_rank(np.column_stack([np.ones(n), local])) < 3:
             raise InputError(f"spline: its {n} structural grids lie on a line; at least three not in a line "
                              "are needed")
+        if len(np.unique(np.round(local, 9), axis=0)) < n:
+            raise InputError(f"spline: two of its {n} structural grids fall on the same point of the spline "
+                             "plane; use one grid per in-plane position")
         k, _ = _kernel(local[:, 0, None] - local[None, :, 0], local[:, 1, None] - local[None, :, 1])
         basis = np.column_stack([np.ones(n), local])
         system = np.zeros((n + 3, n + 3))

@@ -1,0 +1,65 @@
+"""Splines between the glider's structure and its lattice: per lifting surface one infinite-plate spline
+through the mid-height grids of the surface's ribs (thinned to at most MAX_GRIDS), in the plane of its
+mean dihedral.
+The matrices map the structural displacement vector (all DOFs) to the boxes' normal displacements at
+their force points (G_kg) and to the x slopes at their j points (D_jg); forces go back by G_kgᵀ."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from aerotailor.aero.gaf import force_points
+from aerotailor.aero.lattice import Lattice
+from aerotailor.aero.spline import SurfaceSpline
+from aerotailor.structure.glider_mesh import GliderMesh
+from aerotailor.structure.model import StructuralModel
+
+MAX_GRIDS = 700
+
+
+def _plane(name: str, grids_xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Origin and in-plane axes (x first) of a surface's spline; the normal points up (wings, tail) or
+    along −y (fin, as its boxes)."""
+    x = np.array([1.0, 0.0, 0.0])
+    if name == "fin":
+        return np.zeros(3), np.array([x, [0.0, 0.0, 1.0]])
+    y, z = grids_xyz[:, 1], grids_xyz[:, 2]
+    slope = np.polyfit(np.abs(y), z, 1)[0] if np.ptp(y) > 0 else 0.0
+    gamma = np.arctan(slope)
+    side = -1.0 if name == "wing_left" else 1.0
+    span = np.array([0.0, np.cos(gamma), -np.sin(gamma) if side < 0 else np.sin(gamma)])
+    return np.array([0.0, 0.0, float(np.mean(z - slope * np.abs(y)))]), np.array([x, span])
+
+
+def glider_splines(glider: GliderMesh, model: StructuralModel, lattice: Lattice) -> tuple[sp.csr_matrix, ...]:
+    """G_kg (n_boxes, n_dof) and D_jg (n_boxes, n_dof) for the structural displacement vector."""
+    owner = np.array([lattice.names[i] for i in lattice.surface])
+    side = np.where(owner == "wing", np.where(lattice.collocation[:, 1] < 0, "wing_left", "wing_right"), owner)
+    rows_g, rows_d = [], []
+    for name in ("wing_left", "wing_right", "htail", "fin"):
+        boxes = np.where(side == name)[0]
+        ribs = glider.surfaces[name].ribs
+        # the mid-height grid of every rib column: one grid per in-plane position (the skins above and
+        # below would coincide in the plane), then one per position (control-surface edge ribs lie on
+        # the wing's), evenly thinned
+        grids = np.unique(np.concatenate([columns[:, columns.shape[1] // 2] for columns in ribs.values()]))
+        xyz = model.points.xyz[model.points.index(grids)]
+        _, first = np.unique(np.round(xyz[:, [0, 2 if name == "fin" else 1]], 5), axis=0, return_index=True)
+        grids = np.sort(grids[first])
+        grids = grids[np.linspace(0, len(grids) - 1, min(len(grids), MAX_GRIDS)).astype(np.int64)]
+        index = model.points.index(grids)
+        xyz = model.points.xyz[index]
+        origin, axes = _plane(name, xyz)
+        spline = SurfaceSpline(xyz, origin, axes)
+        normal = spline.normal
+        # normal displacement of each grid: n · (T_cdᵀ u_cd) over its three translations
+        projection = np.einsum("j,gjc->gc", normal, model.points.cd_axes[index])  # (n_grids, 3)
+        dofs = model.points.dof_offset[index][:, None] + np.arange(3)
+        for matrix, points, rows in ((spline.displacement_matrix, force_points(lattice)[boxes], rows_g),
+                                     (spline.slope_matrix, lattice.collocation[boxes], rows_d)):
+            dense = matrix(points)  # (n_boxes_surface, n_grids)
+            values = dense[:, :, None] * projection[None]
+            where = (np.repeat(boxes, dofs.size), np.tile(dofs.ravel(), len(boxes)))
+            rows.append(sp.coo_matrix((values.ravel(), where), shape=(lattice.n, model.points.n_dof)))
+    return sum(rows_g).tocsr(), sum(rows_d).tocsr()
