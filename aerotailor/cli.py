@@ -162,9 +162,12 @@ def _aero(args: argparse.Namespace) -> None:
         raise InputError(f"--mach {args.mach}: the lattice is subsonic, 0 <= M < 1")
     symmetric = False
     if args.source is not None:
-        from aerotailor.nastran.aero_reader import read_lattice, symmetric_part
+        from aerotailor.nastran.aero_reader import control_surfaces, read_lattice, symmetric_part
+        from aerotailor.nastran.structure_reader import load_bdf
 
-        lattice, reference = read_lattice(args.source)
+        deck = load_bdf(args.source)
+        lattice, reference = read_lattice(args.source, deck)
+        all_boxes = lattice.box_ids
         symmetric = reference.symmetric_xz == 1
         if reference.symmetric_xz == -1:
             raise InputError(f"{args.source}: antisymmetric AESYMXZ: rigid CL and CM vanish; not computed")
@@ -182,6 +185,14 @@ def _aero(args: argparse.Namespace) -> None:
         title = "G18"
     ajj = aic(lattice, args.mach, xz_symmetry=symmetric)
     derivatives = rigid_derivatives(lattice, ajj, point, area, chord)
+    if args.source is not None:
+        from aerotailor.aero.derivatives import coefficients
+
+        for control in control_surfaces(args.source, deck, lattice, all_boxes):
+            if not np.any(control.boxes):
+                continue  # on a surface in the symmetry plane: no load in symmetric flow
+            unit = coefficients(lattice, np.linalg.solve(ajj, control.normalwash(lattice)), point, area, chord)
+            derivatives |= {f"CL_{control.label}": unit["CL"], f"CM_{control.label}": unit["Cm"]}
     if args.source is None:
         from aerotailor.aero.derivatives import coefficients
         from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation

@@ -145,3 +145,23 @@ def test_glider_rigid_level_flight_near_zero_alpha_and_elevator(tmp_path) -> Non
                        [d["CM_alpha"] + d["CL_alpha"] * arm, d["CM_elevator"] + d["CL_elevator"] * arm]])
     alpha, elevator = np.degrees(np.linalg.solve(system, [lift - d["CL_0"], -(d["CM_0"] + d["CL_0"] * arm)]))
     assert abs(alpha) < 0.5 and abs(elevator) < 0.5
+
+
+def test_ha200ad_elevator_derivatives_against_nastran(validation_dir) -> None:
+    """HA200AD's all-moving canard ELEV (AESURF 505: AELIST 1000, hinge = y axis of CORD2R 1): rigid CZ
+    and CMY per radian of the .f06's stability table (−0.1230696, +0.2857651); the canard's rotation turns
+    the box normals by h × N."""
+    from aerotailor.aero.derivatives import coefficients
+    from aerotailor.nastran.aero_reader import control_surfaces, read_lattice, symmetric_part
+    from aerotailor.nastran.structure_reader import load_bdf
+
+    path = validation_dir / "sol144_ha200ad_aerobeam_fsw" / "aerobeam.bdf"
+    deck = load_bdf(path)
+    lattice, reference = read_lattice(path, deck)
+    part = symmetric_part(lattice)
+    controls = {c.label: c for c in control_surfaces(path, deck, part, lattice.box_ids)}
+    assert int(controls["ELEV"].boxes.sum()) == 8
+    delta_cp = np.linalg.solve(aic(part, 0.9, xz_symmetry=True), controls["ELEV"].normalwash(part))
+    unit = coefficients(part, delta_cp, reference.point, reference.area, reference.chord)
+    assert -unit["CL"] == pytest.approx(-0.1230696, rel=1e-5)
+    assert unit["Cm"] == pytest.approx(0.2857651, rel=1e-5)

@@ -22,6 +22,7 @@ class Lattice:
     corners: np.ndarray  # (n, 4, 3)
     surface: np.ndarray  # (n,) index of the surface a box belongs to
     names: list[str]
+    box_ids: np.ndarray | None = None  # Nastran box ids (CAERO1 EID + chordwise-first index) of a deck
 
     def __post_init__(self) -> None:
         c = self.corners

@@ -17,6 +17,21 @@ SUPPORTED = {"CAERO1", "PAERO1"}
 
 
 @dataclass
+class ControlSurface:
+    """An AESURF: its boxes (mask over the lattice) and the hinge axis (unit, basic), the y axis of CID1;
+    a positive rotation is about that axis (trailing edge down for a CID with x aft and z up)."""
+
+    label: str
+    boxes: np.ndarray
+    hinge_axis: np.ndarray
+
+    def normalwash(self, lattice: Lattice) -> np.ndarray:
+        """w/U of a unit rotation: the box normals turn by h × N, seen by the flow along x."""
+        turned = np.cross(self.hinge_axis, lattice.normal)
+        return np.where(self.boxes, -turned[:, 0], 0.0)
+
+
+@dataclass
 class AeroReference:
     area: float
     chord: float
@@ -41,13 +56,14 @@ def read_lattice(path: str | Path, model: BDF | None = None) -> tuple[Lattice, A
         raise InputError(f"{path}: aerodynamic cards {', '.join(unsupported)} are not supported (CAERO1 only)")
     if not model.caeros:
         raise InputError(f"{path}: no CAERO1 card, so no lattice")
-    surfaces = []
+    surfaces, box_ids = [], []
     for eid, caero in sorted(model.caeros.items()):
         p1, _, _, p4 = caero.get_points()
         where = f"{path}: CAERO1 {eid}"
         span = _fractions(caero.nspan, caero.lspan_ref, where)
         chord = _fractions(caero.nchord, caero.lchord_ref, where)
         surfaces.append((f"CAERO1 {eid}", surface_boxes(p1, caero.x12, p4, caero.x43, span, chord)))
+        box_ids.append(eid + np.arange((len(span) - 1) * (len(chord) - 1)))  # Nastran: chordwise first
     aeros = model.aeros
     if aeros is None:
         raise InputError(f"{path}: no AEROS card (reference chord, span, area and point)")
@@ -60,7 +76,27 @@ def read_lattice(path: str | Path, model: BDF | None = None) -> tuple[Lattice, A
         except KeyError:
             continue
     point = np.asarray(model.coords[aeros.rcsid].origin, dtype=float) if aeros.rcsid else np.zeros(3)
-    return lattice_of(surfaces), AeroReference(float(aeros.sref), float(aeros.cref), float(aeros.bref), point, found)
+    lattice = lattice_of(surfaces)
+    lattice.box_ids = np.concatenate(box_ids)  # lattice_of knows no ids
+    return lattice, AeroReference(float(aeros.sref), float(aeros.cref), float(aeros.bref), point, found)
+
+
+def control_surfaces(path: str | Path, model: BDF, lattice: Lattice,
+                     all_box_ids: np.ndarray | None = None) -> list[ControlSurface]:
+    """The AESURF cards (first AELIST and CID1 of each) on the lattice's boxes. ``all_box_ids``: the
+    deck's boxes when ``lattice`` is a part of them (a control surface outside the part has no boxes)."""
+    known = lattice.box_ids if all_box_ids is None else all_box_ids
+    out = []
+    for aesurf_id, surface in sorted(model.aesurf.items()):
+        if surface.alid1 not in model.aelists:
+            raise InputError(f"{path}: AESURF {aesurf_id} ({surface.label}): AELIST {surface.alid1} not found")
+        boxes = np.isin(lattice.box_ids, model.aelists[surface.alid1].elements)
+        if not np.any(np.isin(known, model.aelists[surface.alid1].elements)):
+            raise InputError(f"{path}: AESURF {aesurf_id} ({surface.label}): AELIST {surface.alid1} names no box "
+                             "of the lattice")
+        axis = np.asarray(model.coords[surface.cid1].beta()[1], dtype=float)  # the system's y axis in basic
+        out.append(ControlSurface(str(surface.label), boxes, axis / np.linalg.norm(axis)))
+    return out
 
 
 def symmetric_part(lattice: Lattice) -> Lattice:
@@ -68,4 +104,5 @@ def symmetric_part(lattice: Lattice) -> Lattice:
     half model) has its mirror image on itself and no symmetric loading, so it is left out."""
     on_plane = (np.abs(lattice.normal[:, 2]) < 1e-6) & np.all(np.abs(lattice.corners[:, :, 1]) < 1e-9, axis=1)
     keep = ~on_plane
-    return Lattice(lattice.corners[keep], lattice.surface[keep], lattice.names)
+    ids = None if lattice.box_ids is None else lattice.box_ids[keep]
+    return Lattice(lattice.corners[keep], lattice.surface[keep], lattice.names, ids)
