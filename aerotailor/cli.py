@@ -162,16 +162,25 @@ def _aero(args: argparse.Namespace) -> None:
         raise InputError(f"--mach {args.mach}: the lattice is subsonic, 0 <= M < 1")
     symmetric = False
     if args.source is not None:
-        from aerotailor.nastran.aero_reader import control_surfaces, read_lattice, symmetric_part
+        from aerotailor.nastran.aero_reader import (
+            control_surfaces,
+            incidence_normalwash,
+            read_lattice,
+            symmetric_keep,
+            symmetric_part,
+        )
         from aerotailor.nastran.structure_reader import load_bdf
 
         deck = load_bdf(args.source)
         lattice, reference = read_lattice(args.source, deck)
         all_boxes = lattice.box_ids
+        incidence = incidence_normalwash(args.source, deck, lattice)
         symmetric = reference.symmetric_xz == 1
         if reference.symmetric_xz == -1:
             raise InputError(f"{args.source}: antisymmetric AESYMXZ: rigid CL and CM vanish; not computed")
         if symmetric:
+            if incidence is not None:
+                incidence = incidence[symmetric_keep(lattice)]
             lattice = symmetric_part(lattice)
         groups = np.array([lattice.names[i] for i in lattice.surface])
         point, area, chord, span = reference.point, reference.area, reference.chord, reference.span
@@ -188,6 +197,9 @@ def _aero(args: argparse.Namespace) -> None:
     if args.source is not None:
         from aerotailor.aero.derivatives import coefficients
 
+        if incidence is not None:
+            zero = coefficients(lattice, np.linalg.solve(ajj, incidence), point, area, chord)
+            derivatives |= {"CL_0": zero["CL"], "CM_0": zero["Cm"]}
         for control in control_surfaces(args.source, deck, lattice, all_boxes):
             if not np.any(control.boxes):
                 continue  # on a surface in the symmetry plane: no load in symmetric flow

@@ -165,3 +165,18 @@ def test_ha200ad_elevator_derivatives_against_nastran(validation_dir) -> None:
     unit = coefficients(part, delta_cp, reference.point, reference.area, reference.chord)
     assert -unit["CL"] == pytest.approx(-0.1230696, rel=1e-5)
     assert unit["Cm"] == pytest.approx(0.2857651, rel=1e-5)
+
+
+def test_ha200ad_incidence_intercept_against_nastran(validation_dir, tmp_path) -> None:
+    """HA200AD's DMI W2GJ (0.1° on the wing boxes): the rigid intercepts CZ = −4.210392e-3 and
+    CMY = −3.004063e-3 of the .f06 ("REF. COEFF."), through 'aerotailor aero DECK'."""
+    import json
+
+    from aerotailor.cli import main
+
+    deck = validation_dir / "sol144_ha200ad_aerobeam_fsw" / "aerobeam.bdf"
+    assert main(["aero", str(deck), "--mach", "0.9", "--out", str(tmp_path)]) == 0
+    d = json.loads((tmp_path / "results.json").read_text())["derivatives"]
+    assert -d["CL_0"] == pytest.approx(-4.210392e-3, rel=1e-5)
+    assert d["CM_0"] == pytest.approx(-3.004063e-3, rel=1e-5)
+    assert -d["CL_ELEV"] == pytest.approx(-0.1230696, rel=1e-5)

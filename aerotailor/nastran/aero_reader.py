@@ -99,10 +99,26 @@ def control_surfaces(path: str | Path, model: BDF, lattice: Lattice,
     return out
 
 
+def incidence_normalwash(path: str | Path, model: BDF, lattice: Lattice) -> np.ndarray | None:
+    """w/U of the deck's DMI W2GJ (incidence, twist and camber angles of the boxes in the j-set order,
+    rad; positive lifting, so w/U = −W2GJ), or None without one."""
+    if "W2GJ" not in model.dmi:
+        return None
+    values = np.asarray(model.dmi["W2GJ"].get_matrix(is_sparse=False)[0], dtype=float)
+    if values.shape[0] != lattice.n or values.ndim != 2:
+        raise InputError(f"{path}: DMI W2GJ has {values.shape[0]} rows, the lattice {lattice.n} boxes")
+    return -values[:, 0]
+
+
+def symmetric_keep(lattice: Lattice) -> np.ndarray:
+    """Boxes that carry load in xz-symmetric flow (see :func:`symmetric_part`)."""
+    on_plane = (np.abs(lattice.normal[:, 2]) < 1e-6) & np.all(np.abs(lattice.corners[:, :, 1]) < 1e-9, axis=1)
+    return ~on_plane
+
+
 def symmetric_part(lattice: Lattice) -> Lattice:
     """The boxes that carry load in xz-symmetric flow: a vertical surface in the plane y = 0 (a fin on a
     half model) has its mirror image on itself and no symmetric loading, so it is left out."""
-    on_plane = (np.abs(lattice.normal[:, 2]) < 1e-6) & np.all(np.abs(lattice.corners[:, :, 1]) < 1e-9, axis=1)
-    keep = ~on_plane
+    keep = symmetric_keep(lattice)
     ids = None if lattice.box_ids is None else lattice.box_ids[keep]
     return Lattice(lattice.corners[keep], lattice.surface[keep], lattice.names, ids)
