@@ -180,3 +180,21 @@ def test_ha200ad_incidence_intercept_against_nastran(validation_dir, tmp_path) -
     assert -d["CL_0"] == pytest.approx(-4.210392e-3, rel=1e-5)
     assert d["CM_0"] == pytest.approx(-3.004063e-3, rel=1e-5)
     assert -d["CL_ELEV"] == pytest.approx(-0.1230696, rel=1e-5)
+
+
+def test_freedlm_full_aircraft_rigid_derivatives_against_msc(validation_dir, tmp_path) -> None:
+    """FREEDLM (full aircraft, 854 boxes on 36 CAERO1 with AEFACT spacing, ten AESURFs, Mach 0.4; MSC
+    Nastran .f06): rigid CZ and CMY per ANGLEA, PITCH and per control surface, about the AEROS point."""
+    import json
+
+    from aerotailor.cli import main
+
+    deck = validation_dir / "sol144_freedlm_full_aircraft" / "freedlm_msc.bdf"
+    assert main(["aero", str(deck), "--mach", "0.4", "--out", str(tmp_path)]) == 0
+    d = json.loads((tmp_path / "results.json").read_text())["derivatives"]
+    # freedlm_msc.f06, subcase 1, stability-derivative table, RIGID UNSPLINED column: (CZ, CMY)
+    printed = {"alpha": (-4.152071, -2.504639), "q": (-9.097618, -29.26379), "ELEV_L": (0.1690526, 0.9175363),
+               "ELEV_R": (-0.1687482, -0.9159095), "AILR_L": (0.3879406, 0.1130839), "AILR_R": (-0.3879400, -0.1130624)}
+    for name, (cz, cmy) in printed.items():
+        assert -d[f"CL_{name}"] == pytest.approx(cz, rel=1e-5), name
+        assert d[f"CM_{name}"] == pytest.approx(cmy, rel=1e-5), name

@@ -44,8 +44,9 @@ def _fractions(count: int, aefact, where: str) -> np.ndarray:
     if aefact is None or aefact == 0:
         return divisions(count)
     values = np.asarray(aefact.fractions, dtype=float)
-    if values[0] != 0 or values[-1] != 1 or np.any(np.diff(values) <= 0):
-        raise InputError(f"{where}: AEFACT {aefact.sid} must rise from 0.0 to 1.0")
+    if abs(values[0]) > 1e-5 or abs(values[-1] - 1) > 1e-5 or np.any(np.diff(values) <= 0):
+        raise InputError(f"{where}: AEFACT {aefact.sid} = {values.tolist()} must rise from 0.0 to 1.0")
+    values[0], values[-1] = 0.0, 1.0  # decks write 0.9999999 for 1
     return values
 
 
