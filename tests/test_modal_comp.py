@@ -90,3 +90,38 @@ def test_design_derivatives_against_richardson_differences(cantilever_plate) -> 
                          result.derivatives[f"dshapes_d{block}"][(slice(None), slice(None), *index)].ravel()]
         scale = np.abs(analytic).max()
         assert np.abs(analytic - richardson).max() <= 1e-5 * scale, (name, index)
+
+
+def test_free_free_design_derivatives_skip_the_rigid_modes(tmp_path, t300_5208: Ply) -> None:
+    """A free-free plate: the six rigid-body modes (ω² = 0 for every design) are skipped with n_skip = 6;
+    the elastic modes' exact derivatives (Nelson's method with K − λM singular only along φ) agree with
+    Richardson differences to 1e-5."""
+    model = new_deck()
+    lam = Laminate(t300_5208, [0.25e-3] * 4, [0, 45, -45, 90])
+    add_laminate_cards(model, lam, pid=1, first_mid=1)
+    ids = plate_grid(model, 6, 3, 0.6, 0.25)
+    plate_quads(model, ids, 1)
+    structure = read_structure(write(model, tmp_path / "free.bdf"))
+    centres = structure.points.xyz[structure.shells.nodes].mean(axis=1)
+    zones = (centres[:, 0] > 0.3).astype(int)
+    tip = structure.points.dof(ids[:, -1], [3] * ids.shape[0])
+    zoned = ZonedModes(structure, zones, 2, tip, n_modes=3, n_skip=6)
+    inputs = {"A": np.array([lam.A] * 2), "B": np.array([lam.B] * 2), "D": np.array([lam.D] * 2),
+              "H": np.array([lam.transverse_shear] * 2), "mass": np.full(2, lam.mass_per_area)}
+    result = zoned.solve(inputs["A"], inputs["B"], inputs["D"], inputs["H"], inputs["mass"])
+    reference = normal_modes(structure, 9, incompatible_modes=False)
+    assert reference.n_zero == 6
+    np.testing.assert_allclose(result.omega2, reference.eigenvalues[6:], rtol=1e-6)
+    for name, index in (("D", (1, 0, 0)), ("A", (0, 2, 2)), ("mass", (1,))):
+        h = 1e-2 * abs(inputs[name][index])
+
+        def omega2(delta, name=name, index=index):
+            perturbed = {k: v.copy() for k, v in inputs.items()}
+            perturbed[name][index] += delta
+            return zoned.solve(perturbed["A"], perturbed["B"], perturbed["D"], perturbed["H"], perturbed["mass"],
+                               False).omega2
+
+        central = [(omega2(s) - omega2(-s)) / (2 * s) for s in (h, h / 2)]
+        richardson = (4 * central[1] - central[0]) / 3
+        analytic = result.derivatives[f"domega2_d{name}"][(slice(None), *index)]
+        assert np.abs(analytic - richardson).max() <= 1e-5 * np.abs(analytic).max(), (name, index)
