@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from aerotailor.errors import InputError
+from aerotailor.inputs import read_toml
 
 OPEN_TABLES = {"materials", "laminates", "zones", "mesh"}  # tables whose keys are names chosen by the user
 DENSITIES = ("coarse", "medium", "fine")
@@ -26,13 +27,7 @@ def load_config(path: str | Path | None = None) -> dict:
     config = default_config()
     source = "built-in g18.toml"
     if path is not None:
-        path = Path(path)
-        if not path.is_file():
-            raise InputError(f"{path}: config file not found")
-        try:
-            user = tomllib.loads(path.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"{path}: not valid TOML ({exc})") from None
+        user = read_toml(path, "config")
         _check_keys(user, config, str(path), "")
         config = _merge(config, user)
         source = str(path)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import csv
 import math
-import tomllib
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from aerotailor.errors import InputError
+from aerotailor.inputs import read_toml
 
 DEFAULT_WINDOW = (1000e-6, 3000e-6)
 COLUMNS = ("load_N", "strain_axial", "strain_transverse")
@@ -176,12 +176,7 @@ def load_spec(path: str | Path) -> tuple[list[Specimen], tuple[float, float], di
     """Read a tension-test spec (TOML, DESIGN §3): specimens with their CSV records, the strain window
     and optional extra MAT8 data (``rho_kg_m3``, ``G13_Pa``, ``G23_Pa``, ``mid``)."""
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: spec file not found")
-    try:
-        spec = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML ({exc})") from None
+    spec = read_toml(path, "spec")
     allowed = {"strain_window", "specimen", "rho_kg_m3", "G13_Pa", "G23_Pa", "mid"}
     unknown = sorted(set(spec) - allowed)
     if unknown:
