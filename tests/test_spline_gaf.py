@@ -119,3 +119,56 @@ def test_glider_splines_carry_rigid_motion(tmp_path) -> None:
     generalized = json.loads((tmp_path / "aero" / "results.json").read_text())["generalized"]
     assert np.array(generalized["Qhh_per_q"]).shape == (4, 4)
     assert set(generalized["columns_per_q"]) == {"alpha", "q_hat", "elevator", "zero"}
+
+
+def _spline_deck(tmp_path, method: str = "IPS"):
+    """A 2 m x 1 m plate of grids (no elements needed by the splines) under two CAERO1 panels, one splined by
+    SPLINE1 (a box range), one by SPLINE4 (an AELIST), each through its own SET1."""
+    from fe_models import new_deck, plate_grid, write
+
+    deck = new_deck()
+    ids = plate_grid(deck, 8, 4, 1.0, 2.0)
+    deck.add_paero1(1)
+    deck.add_caero1(1001, 1, 1, [0.0, 0.0, 0.0], 1.0, [0.0, 1.0, 0.0], 1.0, nspan=4, nchord=3)
+    deck.add_caero1(2001, 1, 1, [0.0, 1.0, 0.0], 1.0, [0.1, 2.0, 0.0], 0.9, nspan=4, nchord=3)
+    deck.add_aeros(1.0, 4.0, 2.0)
+    deck.add_set1(1, [int(g) for g in ids[:3].ravel()])
+    deck.add_set1(2, [int(g) for g in ids[2:].ravel()])
+    deck.add_spline1(3001, 1001, 1001, 1012, 1, method=method)
+    deck.add_aelist(7, list(range(2001, 2013)))
+    deck.add_spline4(3002, 2001, 7, 2, 0.0, method, "BOTH", 10, 10)
+    return write(deck, tmp_path / "splines.bdf")
+
+
+def test_deck_splines_carry_rigid_motion_and_loads(tmp_path) -> None:
+    from aerotailor.nastran.aero_reader import read_lattice, read_splines
+    from aerotailor.nastran.structure_reader import load_bdf, read_structure
+    from aerotailor.structure.mass_properties import rigid_body_modes
+
+    path = _spline_deck(tmp_path)
+    bdf = load_bdf(path)
+    lattice, _ = read_lattice(path, bdf)
+    structure = read_structure(path, bdf)
+    g, d = read_splines(path, bdf, lattice, structure)
+    rigid = rigid_body_modes(structure.points, np.zeros(3))
+    points = force_points(lattice)
+    np.testing.assert_allclose(g @ rigid[:, 2], 1.0, atol=1e-10)  # heave
+    np.testing.assert_allclose(g @ rigid[:, 4], -points[:, 0], atol=1e-10)  # nose-up pitch about y
+    np.testing.assert_allclose(d @ rigid[:, 4], -1.0, atol=1e-10)
+    np.testing.assert_allclose(g @ rigid[:, 3], points[:, 1], atol=1e-10)  # roll about x
+    forces = np.random.default_rng(5).standard_normal(lattice.n)  # box forces along z
+    grid_forces = (g.T @ forces)[structure.points.dof_offset + 2]
+    assert grid_forces.sum() == pytest.approx(forces.sum(), abs=1e-10)
+    assert grid_forces @ structure.points.xyz[:, 0] == pytest.approx(forces @ points[:, 0], abs=1e-10)
+
+
+def test_unsupported_spline_method_is_named(tmp_path) -> None:
+    from aerotailor import InputError
+    from aerotailor.nastran.aero_reader import read_lattice, read_splines
+    from aerotailor.nastran.structure_reader import load_bdf, read_structure
+
+    path = _spline_deck(tmp_path, method="FPS")
+    bdf = load_bdf(path)
+    lattice, _ = read_lattice(path, bdf)
+    with pytest.raises(InputError, match=r"SPLINE1 3001: METH = FPS is not supported \(IPS\)"):
+        read_splines(path, bdf, lattice, read_structure(path, bdf))

@@ -123,3 +123,50 @@ def symmetric_part(lattice: Lattice) -> Lattice:
     keep = symmetric_keep(lattice)
     ids = None if lattice.box_ids is None else lattice.box_ids[keep]
     return Lattice(lattice.corners[keep], lattice.surface[keep], lattice.names, ids)
+
+
+def read_splines(path: str | Path, model: BDF, lattice: Lattice, structure) -> tuple:
+    """G_kg and D_jg (n_boxes × n_dof, sparse) of the deck's SPLINE1 (boxes BOX1-BOX2 of a CAERO1) and
+    SPLINE4 (boxes of an AELIST) surface splines through their SET1 grids, in the plane of their boxes
+    (x along the chord, the normal of the boxes): the infinite-plate spline (METH = IPS, with DZ as its
+    flexibility). Boxes no spline covers get zero rows. FORCE/DISP usage is not told apart."""
+    import scipy.sparse as sp
+
+    from aerotailor.aero.gaf import force_points
+    from aerotailor.aero.spline import SurfaceSpline
+
+    unsupported = sorted({s.type for s in model.splines.values()} - {"SPLINE1", "SPLINE4"})
+    if unsupported:
+        raise InputError(f"{path}: spline cards {', '.join(unsupported)} are not supported (SPLINE1, SPLINE4)")
+    rows_g, rows_d = [], []
+    for eid, spline in sorted(model.splines.items()):
+        where = f"{path}: {spline.type} {eid}"
+        if str(spline.method).upper() != "IPS":
+            raise InputError(f"{where}: METH = {spline.method} is not supported (IPS)")
+        if spline.type == "SPLINE1":
+            wanted = np.arange(spline.box1, spline.box2 + 1)
+        else:
+            wanted = np.asarray(model.aelists[spline.aelist].elements)
+        boxes = np.where(np.isin(lattice.box_ids, wanted))[0]
+        if not len(boxes):
+            raise InputError(f"{where}: names no box of the lattice")
+        if spline.setg not in model.sets:
+            raise InputError(f"{where}: SET1 {spline.setg} not found")
+        grids = np.asarray(model.sets[spline.setg].ids, dtype=np.int64)
+        index = structure.points.index(grids, what=f"{where}: SET1 {spline.setg} grid")
+        chord = lattice.corners[boxes[0], 1] - lattice.corners[boxes[0], 0]
+        x_axis = chord / np.linalg.norm(chord)
+        normal = lattice.normal[boxes[0]]
+        axes = np.array([x_axis, np.cross(normal, x_axis)])
+        surface = SurfaceSpline(structure.points.xyz[index], lattice.corners[boxes[0], 0], axes,
+                                regularization=float(spline.dz or 0.0))
+        projection = np.einsum("j,gjc->gc", surface.normal, structure.points.cd_axes[index])
+        dofs = structure.points.dof_offset[index][:, None] + np.arange(3)
+        for matrix, points, rows in ((surface.displacement_matrix, force_points(lattice)[boxes], rows_g),
+                                     (surface.slope_matrix, lattice.collocation[boxes], rows_d)):
+            values = matrix(points)[:, :, None] * projection[None]
+            at = (np.repeat(boxes, dofs.size), np.tile(dofs.ravel(), len(boxes)))
+            rows.append(sp.coo_matrix((values.ravel(), at), shape=(lattice.n, structure.points.n_dof)))
+    if not rows_g:
+        raise InputError(f"{path}: no SPLINE1/SPLINE4 card")
+    return sum(rows_g).tocsr(), sum(rows_d).tocsr()
