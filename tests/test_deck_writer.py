@@ -22,3 +22,13 @@ def test_written_deck_reads_back_to_the_same_modes(tmp_path) -> None:
     assert len(modes.frequencies_hz) == 8  # from the EIGRL it wrote
     np.testing.assert_allclose(modes.frequencies_hz, reference.frequencies_hz, rtol=1e-10)
     assert modes.frequencies_hz[0] > 1.0
+
+
+def test_a_read_deck_written_again_keeps_one_sol_line(tmp_path) -> None:
+    deck = new_deck(coupled_mass=False)
+    spc_id = stiffened_composite_panel(deck)
+    first = write_deck(deck, tmp_path / "first.bdf", n_modes=4, spc_id=spc_id)
+    second = write_deck(load_bdf(first), tmp_path / "second.bdf", n_modes=4, spc_id=spc_id)
+    assert second.read_text().count("SOL 103") == 1
+    np.testing.assert_allclose(normal_modes(read_structure(second)).frequencies_hz,
+                               normal_modes(read_structure(first)).frequencies_hz, rtol=1e-12)

@@ -45,3 +45,32 @@ def test_written_composite_deck_against_mystran(tmp_path) -> None:
     assert len(reference) == 6
     ours = normal_modes(read_structure(deck)).frequencies_hz
     np.testing.assert_allclose(ours, reference, rtol=0.005)
+
+
+def test_glider_deck_against_mystran(tmp_path) -> None:
+    """The coarse G18 deck as aerotailor writes it, run by MYSTRAN 18. MYSTRAN 18.0 computes RBE3s whose
+    independent grids carry only 123 wrongly (MystranSolver/MYSTRANSolver#290, fixed in its development
+    branch, not on PyPI), and the glider's spiders are such RBE3s; so both codes solve a variant with the
+    spiders as RBE2s and the hinges locked (CM 123456). The first three elastic modes agree within 1 %
+    (0.22 % seen); beyond them MYSTRAN reports 5 rigid-body modes for this free-free model (6 are there)
+    and extra modes, so higher modes are not compared (see issue #4)."""
+    from pyNastran.bdf.bdf import read_bdf
+
+    from aerotailor.nastran.deck_writer import write_deck
+    from aerotailor.structure.glider_model import build_glider
+
+    glider = build_glider(None, "coarse", tmp_path / "glider")
+    deck = read_bdf(str(glider.deck), debug=None)
+    dependent = {g for e in deck.rigid_elements.values() if e.type == "RBE2" for g in e.Gmi}
+    for eid, element in list(deck.rigid_elements.items()):
+        if element.type == "RBE3":
+            grids = sorted({g for group in element.Gijs for g in group} - dependent - {element.refgrid})
+            dependent |= set(grids)
+            del deck.rigid_elements[eid]
+            deck.add_rbe2(eid, element.refgrid, "123456", grids)
+        elif element.cm == "12356":
+            element.cm = "123456"
+    variant = write_deck(deck, tmp_path / "variant" / "glider.bdf", n_modes=20)
+    reference = run_mystran(variant, tmp_path / "mystran")
+    ours = normal_modes(read_structure(variant), 20).frequencies_hz
+    np.testing.assert_allclose(ours[ours > 0.5][:3], reference[reference > 0.5][:3], rtol=0.01)

@@ -21,6 +21,7 @@ def write_deck(model: BDF, path: str | Path, n_modes: int = 20, spc_id: int | No
         model.add_eigrl(sid=max(model.methods, default=0) + 1, nd=n_modes)
     method = min(model.methods)
     model.sol = 103
+    model.sol_iline = None  # a deck read from a file would get its SOL line a second time
     model.punch = False  # a whole deck, not bulk data alone
     model.executive_control_lines = ["SOL 103", "CEND"]
     lines = [f"TITLE = {title}", "ECHO = NONE", f"METHOD = {method}", "DISPLACEMENT(PLOT) = ALL"]
