@@ -160,6 +160,8 @@ def _aero(args: argparse.Namespace) -> None:
         _pending_with("aero", "the doublet lattice for k > 0")
     if not 0 <= args.mach < 1:
         raise InputError(f"--mach {args.mach}: the lattice is subsonic, 0 <= M < 1")
+    if args.modes < 0:
+        raise InputError(f"--modes {args.modes}: the number of elastic modes must be >= 0")
     symmetric = False
     if args.source is not None:
         from aerotailor.nastran.aero_reader import (
