@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerotailor.geometry.config import load_config
+from aerotailor.geometry.config import load_config, mass_case
 from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.nastran.glider_deck import write_glider_deck
 from aerotailor.nastran.structure_reader import read_structure
@@ -32,6 +32,7 @@ def build_glider(config_path: str | Path | None, density: str, out: str | Path, 
                  n_modes: int = 30) -> Glider:
     """Mesh the glider, write ``out/glider.bdf`` for mass case ``case`` and read it back as the model."""
     config = load_config(config_path)
+    mass_case(config, case)  # an unknown case fails before the meshing
     mesh = build_glider_mesh(config, density)
     deck = write_glider_deck(mesh, config, Path(out) / "glider.bdf", case, n_modes)
     return Glider(config, density, case, mesh, deck, read_structure(deck))
