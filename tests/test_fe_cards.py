@@ -203,7 +203,7 @@ def test_pcomp_cross_ply_simply_supported_plate(tmp_path) -> None:
 def test_distorted_warped_shell_strains_nothing_in_rigid_motion(tmp_path) -> None:
     """A skewed, tapered and warped CQUAD4 (a thin web strip of aspect ratio 30): K d = 0 for all six
     rigid-body motions, to round-off (the Jacobian of skewed elements and the warping offsets)."""
-    from aerotailor.structure.shell import shell_matrices
+    from aerotailor.structure.shell import shell_stiffness
 
     deck = new_deck()
     deck.add_mat8(1, e11=60e9, e22=60e9, nu12=0.05, g12=4.5e9, g1z=4e9, g2z=4e9, rho=1500.0)
@@ -214,7 +214,7 @@ def test_distorted_warped_shell_strains_nothing_in_rigid_motion(tmp_path) -> Non
     deck.add_cquad4(1, 1, [1, 2, 3, 4])
     model = read_structure(write(deck, tmp_path / "one.bdf"))
     xyz = model.points.xyz
-    stiffness, _, _ = shell_matrices(model.shells, xyz, coupled_mass=True)
+    stiffness = shell_stiffness(model.shells, xyz)
     for axis in range(3):
         rotation = np.zeros(3)
         rotation[axis] = 1.0

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aerotailor.nastran.structure_reader import read_structure
-from aerotailor.structure.assembly import assemble
+from aerotailor.structure.assembly import mass_matrix
 from aerotailor.structure.mass_properties import mass_properties
 from aerotailor.structure.modes import normal_modes
 
@@ -56,7 +56,7 @@ def test_ha145e_tapered_plate(validation_dir) -> None:
 def test_ha144ds_grid_point_weight_generator(validation_dir) -> None:
     # ha144ds.f06, OUTPUT FROM GRID POINT WEIGHT GENERATOR, reference point 90 (weight units: M / WTMASS)
     model = read_structure(validation_dir / "sol103_ha144d_fsw_airplane_modes" / "ha144ds_sol103.bdf")
-    _, mass = assemble(model)
+    mass = mass_matrix(model)
     reference = model.points.xyz[model.points.index([model.grdpnt])[0]]
     props = mass_properties(model.points, mass / model.wtmass, reference)
     assert props.mass == pytest.approx(8.050000e03, rel=1e-6)

@@ -2,7 +2,7 @@
 
 Element matrices come in basic; each grid's block is turned into its displacement system CD
 (u_basic = Tᵀ u_cd, T with the CD axes as rows). Assembly works on 6x6 grid blocks: the blocks of all
-elements are sorted by (row grid, column grid) and summed with one ``np.add.reduceat``, which gives a
+elements are sorted by (row grid, column grid) and summed by one sparse 0/1 matrix product, which gives a
 block-sparse (BSR) matrix directly; shell mass, a translational pattern the same in x, y and z and in
 every displacement system, is summed as a grid-by-grid scalar matrix and expanded by a Kronecker
 product. Scalar elements (CELAS, CMASS, GENEL) are added DOF by DOF.
@@ -17,7 +17,7 @@ import scipy.sparse as sp
 
 from aerotailor.structure.beam import beam_matrices
 from aerotailor.structure.model import Shells, StructuralModel
-from aerotailor.structure.shell import shell_matrices
+from aerotailor.structure.shell import shell_mass, shell_stiffness
 
 CHUNK = 2_000  # shells per batch: keeps the (chunk, 24, 24) temporaries small enough to stay in cache
 TRANSLATIONS = np.diag([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
@@ -91,46 +91,51 @@ def select_point_dofs(points, matrix: sp.spmatrix) -> sp.csr_matrix:
     return sp.csr_matrix(matrix)[keep][:, keep]
 
 
-def assemble(model: StructuralModel, incompatible_modes: bool = True) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """K and M over all DOFs (before constraints); M includes PARAM,WTMASS."""
-    n = model.points.n_dof
-    n_points = len(model.points.ids)
-    xyz = model.points.xyz
-    stiffness_blocks, mass_blocks = BlockAssembler(model), BlockAssembler(model)
-    shells = model.shells
-    pattern_rows, pattern_cols, pattern_vals = [], [], []
+def stiffness_matrix(model: StructuralModel, incompatible_modes: bool = True) -> sp.csr_matrix:
+    """K over all DOFs (before constraints): shells, beams, springs and GENELs."""
+    blocks = BlockAssembler(model)
+    shells, xyz = model.shells, model.points.xyz
     for start in range(0, len(shells.ids), CHUNK):
-        sel = slice(start, start + CHUNK)
-        part = shell_subset(shells, sel)
-        k, node_mass, _ = shell_matrices(part, xyz, model.coupled_mass, incompatible_modes)
-        stiffness_blocks.add(part.nodes, grid_blocks(k))
-        pattern_rows.append(np.repeat(part.nodes, 4, axis=1).ravel())
-        pattern_cols.append(np.tile(part.nodes, (1, 4)).ravel())
-        pattern_vals.append(node_mass.ravel())
-    beams = model.beams
-    if len(beams.ids):
-        k, m = beam_matrices(beams, xyz, model.coupled_mass)
-        stiffness_blocks.add(beams.nodes, grid_blocks(k))
-        mass_blocks.add(beams.nodes, grid_blocks(m))
+        part = shell_subset(shells, slice(start, start + CHUNK))
+        blocks.add(part.nodes, grid_blocks(shell_stiffness(part, xyz, incompatible_modes)))
+    if len(model.beams.ids):
+        blocks.add(model.beams.nodes, grid_blocks(beam_matrices(model.beams, xyz, model.coupled_mass)[0]))
+    springs = model.springs
+    scalar = ([], [], [])
+    _scalar_pairs(springs.dofs, springs.stiffness, *scalar)
+    for dofs, matrix in zip(springs.genel_dofs, springs.genel_matrices, strict=True):
+        scalar[0].append(np.repeat(dofs, len(dofs)))
+        scalar[1].append(np.tile(dofs, len(dofs)))
+        scalar[2].append(matrix.ravel())
+    return (blocks.matrix() + _coo(scalar, model.points.n_dof)).tocsr()
+
+
+def mass_matrix(model: StructuralModel) -> sp.csr_matrix:
+    """M over all DOFs (before constraints), PARAM,WTMASS applied: shells (a translational pattern
+    expanded by a Kronecker product), beams, point and scalar masses."""
+    points, xyz = model.points, model.points.xyz
+    blocks = BlockAssembler(model)
+    if len(model.beams.ids):
+        blocks.add(model.beams.nodes, grid_blocks(beam_matrices(model.beams, xyz, model.coupled_mass)[1]))
     masses = model.masses
     if len(masses.ids):
-        mass_blocks.add(masses.node[:, None], masses.matrix[:, None, None])
-    k_scalar, m_scalar = ([], [], []), ([], [], [])
-    _scalar_pairs(masses.scalar_dofs, masses.scalar_values, *m_scalar)
-    springs = model.springs
-    _scalar_pairs(springs.dofs, springs.stiffness, *k_scalar)
-    for dofs, matrix in zip(springs.genel_dofs, springs.genel_matrices, strict=True):
-        k_scalar[0].append(np.repeat(dofs, len(dofs)))
-        k_scalar[1].append(np.tile(dofs, len(dofs)))
-        k_scalar[2].append(matrix.ravel())
-    stiffness = stiffness_blocks.matrix() + _coo(k_scalar, n)
-    mass = mass_blocks.matrix() + _coo(m_scalar, n)
-    if pattern_rows:
-        pattern = sp.coo_matrix((np.concatenate(pattern_vals), (np.concatenate(pattern_rows),
-                                                                np.concatenate(pattern_cols))),
-                                shape=(n_points, n_points)).tocsr()
-        mass = mass + select_point_dofs(model.points, sp.kron(pattern, TRANSLATIONS, format="csr"))
-    return stiffness.tocsr(), (mass * model.wtmass).tocsr()
+        blocks.add(masses.node[:, None], masses.matrix[:, None, None])
+    scalar = ([], [], [])
+    _scalar_pairs(masses.scalar_dofs, masses.scalar_values, *scalar)
+    mass = blocks.matrix() + _coo(scalar, points.n_dof)
+    shells = model.shells
+    if len(shells.ids):
+        pattern = shell_mass(shells, xyz, model.coupled_mass)
+        k = shells.nodes.shape[1]
+        rows, cols = np.repeat(shells.nodes, k, axis=1).ravel(), np.tile(shells.nodes, (1, k)).ravel()
+        grid_pattern = sp.coo_matrix((pattern.ravel(), (rows, cols)), shape=(len(points.ids),) * 2).tocsr()
+        mass = mass + select_point_dofs(points, sp.kron(grid_pattern, TRANSLATIONS, format="csr"))
+    return (mass * model.wtmass).tocsr()
+
+
+def assemble(model: StructuralModel, incompatible_modes: bool = True) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """K and M over all DOFs (before constraints); M includes PARAM,WTMASS."""
+    return stiffness_matrix(model, incompatible_modes), mass_matrix(model)
 
 
 def _scalar_pairs(pairs: np.ndarray, values: np.ndarray, rows: list, cols: list, vals: list) -> None:

@@ -21,7 +21,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aerotailor.errors import InputError
-from aerotailor.structure.assembly import assemble, shell_subset
+from aerotailor.structure.assembly import assemble, mass_matrix, shell_subset, stiffness_matrix
 from aerotailor.structure.constraints import reduce
 from aerotailor.structure.model import StructuralModel
 from aerotailor.structure.modes import solve_eigen
@@ -88,13 +88,13 @@ class ZonedModes:
                                shear=np.broadcast_to(shear, part.shear.shape).copy(),
                                mass_per_area=np.zeros_like(part.mass_per_area), nsm=np.zeros_like(part.nsm),
                                thickness_ratio=np.ones_like(part.thickness_ratio))
-                k, _ = assemble(_only_shells(model, unit), incompatible_modes=False)
+                k = stiffness_matrix(_only_shells(model, unit), incompatible_modes=False)
                 row.append((t.T @ k @ t).tocsr())
             self.k_basis.append(row)
             unit = replace(part, abd=np.zeros_like(part.abd), shear=np.zeros_like(part.shear),
                            mass_per_area=np.ones_like(part.mass_per_area), nsm=np.zeros_like(part.nsm),
                            thickness_ratio=np.ones_like(part.thickness_ratio))
-            _, m = assemble(_only_shells(model, unit), incompatible_modes=False)
+            m = mass_matrix(_only_shells(model, unit))
             self.m_basis.append((t.T @ m @ t).tocsr())
 
     @staticmethod

@@ -112,11 +112,10 @@ def _jacobian(local: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> np.ndarra
     return np.stack([dxi @ local, deta @ local], axis=1)
 
 
-def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np.ndarray,
-                   coupled_mass: bool, incompatible_modes: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Element stiffness (ne, 24, 24) in the element system and the nodal mass pattern (ne, 4, 4)
-    (mass between the translations of node pairs, the same in x, y and z). Without the incompatible
-    modes the stiffness is linear in the constitutive matrices (used for design sensitivities).
+def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np.ndarray,
+                    incompatible_modes: bool = True) -> np.ndarray:
+    """Element stiffness (ne, 24, 24) in the element system. Without the incompatible modes it is
+    linear in the constitutive matrices (used for design sensitivities).
 
     All strain rows of the element, 6 membrane-bending + 2 shear + 1 drilling at each of the 4 Gauss
     points, are stacked into one B (ne, 36, 24) and K = Bᵀ (W B) is a single batched product, W holding
@@ -136,7 +135,6 @@ def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np
     weighted = np.zeros((ne, 36, 24))  # W B, row by row
     inc_rows = np.zeros((ne, 24, 4))  # C B_inc det0 per Gauss point, against the membrane-bending rows
     k_cc = np.zeros((ne, 4, 4))
-    node_mass = np.zeros((ne, 4, 4))
     h = shear * t_mean[:, None, None]
     for g, (xi, eta) in enumerate((xi, eta) for xi in GAUSS for eta in GAUSS):
         n, dxi, deta = shape(xi, eta)
@@ -189,8 +187,6 @@ def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np
             c_inc = c @ b_inc
             k_cc += np.swapaxes(b_inc, 1, 2) @ c_inc * (det0 * det0 / det)[:, None, None]
             inc_rows[:, 6 * g:6 * g + 6] = c_inc * det0[:, None, None]
-        # translational mass, consistent
-        node_mass += ((shells.mass_per_area * t_mean + shells.nsm) * det)[:, None, None] * np.outer(n, n)
     transposed = np.swapaxes(strain, 1, 2)
     stiffness = transposed @ weighted
     # condense the incompatible modes (quadrilaterals only)
@@ -198,11 +194,24 @@ def local_matrices(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np
     if len(quads):
         k_qc = transposed[quads, :, :24] @ inc_rows[quads]
         stiffness[quads] -= k_qc @ np.linalg.solve(k_cc[quads], np.swapaxes(k_qc, 1, 2))
+    return stiffness
+
+
+def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndarray:
+    """Translational mass between the node pairs (ne, 4, 4), the same in x, y and z: consistent,
+    Σ_g (ρt + nsm) det J N Nᵀ over the 2x2 Gauss points, or lumped (its row sums)."""
+    mass = np.zeros((len(local), 4, 4))
+    per_area = shells.mass_per_area * shells.thickness_ratio.mean(axis=1) + shells.nsm
+    for xi in GAUSS:
+        for eta in GAUSS:
+            n, dxi, deta = shape(xi, eta)
+            det = np.linalg.det(_jacobian(local, dxi, deta))
+            mass += (per_area * det)[:, None, None] * np.outer(n, n)
     if not coupled_mass:
-        lumped = node_mass.sum(axis=2)
-        node_mass = np.zeros_like(node_mass)
-        node_mass[:, np.arange(4), np.arange(4)] = lumped
-    return stiffness, node_mass
+        lumped = mass.sum(axis=2)
+        mass = np.zeros_like(mass)
+        mass[:, np.arange(4), np.arange(4)] = lumped
+    return mass
 
 
 def rotate_blocks(matrices: np.ndarray, frames: np.ndarray) -> np.ndarray:
@@ -231,19 +240,23 @@ def _mitc4_tying(local: np.ndarray) -> list[np.ndarray]:
     return rows
 
 
-def shell_matrices(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool,
-                   incompatible_modes: bool = True) -> tuple[np.ndarray, ...]:
-    """Element stiffness (ne, 24, 24) in basic, the nodal translational mass pattern (ne, 4, 4; the same
-    in every system) and the element frames (ne, 3, 3)."""
+def shell_stiffness(shells: Shells, xyz_basic: np.ndarray, incompatible_modes: bool = True) -> np.ndarray:
+    """Element stiffness (ne, 24, 24) in basic."""
     xyz = xyz_basic[shells.nodes]
     frames, local = element_frames(xyz)
     phi = material_angle(shells, frames, xyz)
     abd, shear = constitutive_in_element_axes(shells, phi)
-    k_local, node_mass = local_matrices(shells, local, abd, shear, coupled_mass, incompatible_modes)
+    k_local = local_stiffness(shells, local, abd, shear, incompatible_modes)
     heights = np.einsum("enj,ej->en", xyz - xyz.mean(axis=1, keepdims=True), frames[:, 2])
     if np.any(np.abs(heights) > 0):
         k_local = warping_correction(k_local, heights)
-    return rotate_blocks(k_local, frames), node_mass, frames
+    return rotate_blocks(k_local, frames)
+
+
+def shell_mass(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool) -> np.ndarray:
+    """The nodal translational mass pattern (ne, 4, 4), the same in every system."""
+    _, local = element_frames(xyz_basic[shells.nodes])
+    return nodal_mass(shells, local, coupled_mass)
 
 
 def warping_correction(stiffness: np.ndarray, heights: np.ndarray) -> np.ndarray:
