@@ -100,7 +100,7 @@ def _model(args: argparse.Namespace) -> None:
     from aerotailor.structure.glider_model import build_glider, model_summary
 
     glider = build_glider(args.config, args.mesh, args.out, args.mass_case)
-    data = model_summary(glider, args.out)
+    data = model_summary(glider)
     data["files"] = _glider_pictures(glider, Path(args.out))
     write_json(Path(args.out) / "results.json", data)
     print(f"G18 glider, {args.mesh} mesh: {data['n_grids']} grids, {data['n_dof']} DOF, {data['n_elements']} elements; "

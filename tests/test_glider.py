@@ -76,8 +76,8 @@ def test_mesh_quality(coarse) -> None:
 def test_mass_and_cg_of_every_case(coarse) -> None:
     """Each case's mass from the assembled mass matrix within 1 % of its target, CG within 1 % of the MAC
     of the configured CG; the empty glider's CG lies aft of the loaded one (no pilot)."""
-    glider, out = coarse
-    cases = mass_cases(glider, out)
+    glider, _ = coarse
+    cases = mass_cases(glider)
     mac = wing_planform(glider.config)["mac_m"]
     for name, case in cases.items():
         assert case["mass_kg"] == pytest.approx(case["target_mass_kg"], rel=0.01), name

@@ -72,10 +72,23 @@ def calibrate_nsm(glider: GliderMesh, config: dict) -> tuple[dict[str, float], d
     return nsm, structural
 
 
+def item_masses(config: dict, case_name: str, glider: GliderMesh) -> list[tuple[str, int, float]]:
+    """The mass items of a case as (name, grid, kg); the water is split between the two wings."""
+    case = mass_case(config, case_name)
+    items = {item["name"]: item for item in config["mass_item"]}
+    out = []
+    for name in case["items"]:
+        if name == "water":
+            water = case.get("water_kg", items["water"]["mass_kg"])
+            out += [(side, glider.mass_grids[side], water / 2) for side in ("water_right", "water_left")]
+        else:
+            out.append((name, glider.mass_grids[name], items[name]["mass_kg"]))
+    return out
+
+
 def write_glider_deck(glider: GliderMesh, config: dict, path: str | Path, case_name: str = "reference",
                       n_modes: int = 30) -> Path:
     """Write the SOL 103 deck of the glider in mass case ``case_name``; atomically."""
-    case = mass_case(config, case_name)
     mesh = glider.mesh
     xyz = mesh.positions()
     nsm, _ = calibrate_nsm(glider, config)
@@ -113,16 +126,9 @@ def write_glider_deck(glider: GliderMesh, config: dict, path: str | Path, case_n
     for reference, independents in mesh.rbe3:
         cards.add_rbe3(eid, reference, "123456", [1.0], ["123"], [independents])
         eid += 1
-    items = {item["name"]: item for item in config["mass_item"]}
-    for name in case["items"]:
-        if name == "water":
-            water = case.get("water_kg", items["water"]["mass_kg"])
-            for side in ("water_right", "water_left"):
-                cards.add_conm2(eid, glider.mass_grids[side], water / 2, comment=f" {side}")
-                eid += 1
-        else:
-            cards.add_conm2(eid, glider.mass_grids[name], items[name]["mass_kg"], comment=f" {name}")
-            eid += 1
+    for name, grid, kg in item_masses(config, case_name, glider):
+        cards.add_conm2(eid, grid, kg, comment=f" {name}")
+        eid += 1
     cards.add_eigrl(1, nd=n_modes)
     cards.add_param("GRDPNT", [0])
     small = io.StringIO()

@@ -7,12 +7,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 
 from aerotailor.geometry.config import load_config, mass_case
 from aerotailor.geometry.lifting_surface import wing_planform
-from aerotailor.nastran.glider_deck import write_glider_deck
+from aerotailor.nastran.glider_deck import item_masses, write_glider_deck
 from aerotailor.nastran.structure_reader import read_structure
-from aerotailor.structure.assembly import assemble
+from aerotailor.structure.assembly import mass_matrix
 from aerotailor.structure.glider_mesh import GliderMesh, build_glider_mesh
 from aerotailor.structure.mass_properties import mass_properties
 from aerotailor.structure.model import StructuralModel
@@ -67,29 +68,29 @@ def shell_quality(model: StructuralModel) -> dict:
             "n_unused_grids": int((~used & ~model.points.is_scalar).sum())}
 
 
-def mass_cases(glider: Glider, out: str | Path) -> dict:
+def mass_cases(glider: Glider) -> dict:
     """Mass, CG and inertia about the CG (assembled mass matrix, as the grid point weight generator) of
-    every configured mass case, beside its targets."""
+    every configured mass case, beside its targets: the model's mass matrix with the point masses of its
+    own case exchanged for those of each case (CONM2s on grids in basic: m I on their translations)."""
+    model = glider.model
+    structure = mass_matrix(model)
     result = {}
     for case in glider.config["mass_case"]:
-        if case["name"] == glider.case:
-            model = glider.model
-        else:
-            path = write_glider_deck(glider.mesh, glider.config, Path(out) / f".case_{case['name']}.bdf",
-                                     case["name"])
-            model = read_structure(path)
-            path.unlink()
-        _, mass = assemble(model)
-        props = mass_properties(model.points, mass)
+        change = [(grid, -kg) for _, grid, kg in item_masses(glider.config, glider.case, glider.mesh)]
+        change += [(grid, kg) for _, grid, kg in item_masses(glider.config, case["name"], glider.mesh)]
+        grids, kg = np.array([g for g, _ in change]), np.array([m for _, m in change])
+        dofs = (model.points.dof_offset[model.points.index(grids)][:, None] + np.arange(3)).ravel()
+        delta = sp.coo_matrix((np.repeat(kg, 3), (dofs, dofs)), shape=structure.shape)
+        props = mass_properties(model.points, structure + delta)
         result[case["name"]] = {"mass_kg": props.mass, "cg_m": props.cg.tolist(),
                                 "inertia_kgm2": props.inertia_components, "target_mass_kg": case["mass_kg"],
                                 "target_cg_x_m": case.get("cg_x_m")}
     return result
 
 
-def model_summary(glider: Glider, out: str | Path) -> dict:
+def model_summary(glider: Glider) -> dict:
     """results.json of ``aerotailor model`` (DESIGN §3)."""
-    cases = mass_cases(glider, out)
+    cases = mass_cases(glider)
     this = cases[glider.case]
     model = glider.model
     planform = wing_planform(glider.config)
