@@ -32,7 +32,6 @@ JOINT_LENGTH = {"wing": 0.6, "tail": 0.25}  # spanwise extent of the spar webs a
 class SurfaceMesh:
     """What the joints and the mass model need of a meshed lifting surface."""
 
-    component: str
     ribs: dict[int, np.ndarray] = field(default_factory=dict)  # station index -> rib grid columns (n_col, rows)
     stations: np.ndarray = field(default_factory=lambda: np.zeros(0))
     front_column: int = 0
@@ -40,6 +39,10 @@ class SurfaceMesh:
     hinges: dict[str, int] = field(default_factory=dict)  # control surface -> number of hinge RBE2s
     caps: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 2), dtype=np.int64))  # spar-cap bars
     webs: dict[tuple[int, str], np.ndarray] = field(default_factory=dict)  # (station, front|rear) -> web grids
+
+    def spar_column(self, spar: str) -> int:
+        """The chordwise column of the front or rear spar web."""
+        return self.front_column if spar == "front" else self.rear_column
 
 
 def _nose_fractions(front: float, n: int) -> np.ndarray:
@@ -117,7 +120,7 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
                 return control.hinge
         return surface.rear_spar
 
-    result = SurfaceMesh(component=component, stations=stations, front_column=n_nose, rear_column=n_nose + n_box)
+    result = SurfaceMesh(stations=stations, front_column=n_nose, rear_column=n_nose + n_box)
     main_upper, main_lower, aft, webs = [], [], {}, {}
 
     def web(lower_id: int, upper_id: int, lower_xyz, upper_xyz, hinge_point) -> np.ndarray:
@@ -239,8 +242,6 @@ def _rib_cells(mesh: MeshBuilder, columns: np.ndarray, zone: str, part: str) -> 
 
 @dataclass
 class FuselageMesh:
-    rings: np.ndarray  # (n_x, n_around) grid ids
-    x: np.ndarray
     frames: dict[float, np.ndarray] = field(default_factory=dict)  # frame x -> its grid ids (outer and inner)
 
 
@@ -271,7 +272,7 @@ def mesh_fuselage(mesh: MeshBuilder, config: dict, counts: dict) -> FuselageMesh
     mesh.add_shells(quads[pod & ~canopy], "fuselage_pod", "fuselage")
     mesh.add_shells(quads[~pod & ~canopy], "fuselage_boom", "fuselage")
     # the nose (ventilation inlet) and the tail end stay open: the shell is all quadrilaterals
-    result = FuselageMesh(rings=rings, x=x)
+    result = FuselageMesh()
     for xb in f["bulkhead_x_m"]:
         j = int(np.argmin(np.abs(x - xb)))
         inner_xyz = np.column_stack([np.full(n_around, x[j]), 0.35 * width[j] * np.cos(phi),
@@ -301,9 +302,7 @@ def _stub(mesh: MeshBuilder, a: int, b: int, orientation: np.ndarray) -> None:
 class GliderMesh:
     mesh: MeshBuilder
     surfaces: dict[str, SurfaceMesh]
-    fuselage: FuselageMesh
     mass_grids: dict[str, int]  # mass item (water split in two) -> grid of its CONM2
-    components: dict[str, str]  # part -> component (for the mass calibration)
 
 
 def build_glider_mesh(config: dict, density: str) -> GliderMesh:
@@ -347,7 +346,7 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
     def joint_grids(result: SurfaceMesh, j: int, spar: str, length: float) -> np.ndarray:
         """A spider's grids: the rib at the joint around the spar, and the spar web over ``length`` along the
         span (the stub overlap), so that moments about every axis have a lever arm."""
-        column = result.front_column if spar == "front" else result.rear_column
+        column = result.spar_column(spar)
         near = np.abs(result.stations - result.stations[j]) <= length + 1e-9
         webs = [result.webs[(k, spar)] for k in np.where(near)[0]]
         return np.concatenate([result.ribs[j][max(column - 1, 0):column + 2].ravel(), *webs])
@@ -360,7 +359,7 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
         frame = fuselage.frames[float(frame_x)]
         for name in ("wing_right", "wing_left"):
             result = surfaces[name]
-            column = result.front_column if spar == "front" else result.rear_column
+            column = result.spar_column(spar)
             grids = joint_grids(result, 0, spar, JOINT_LENGTH["wing"])
             root_point = xyz[result.ribs[0][column][len(result.ribs[0][column]) // 2] - 1]
             wing_ref = _spider(mesh, root_point, grids)
@@ -373,7 +372,7 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
     ht = surfaces["htail"]
     centre = int(np.argmin(np.abs(ht.stations)))
     for spar, frame_x in zip(("front", "rear"), f["tail_fitting_x_m"], strict=True):
-        column = fin.front_column if spar == "front" else fin.rear_column
+        column = fin.spar_column(spar)
         fin_grids = joint_grids(fin, 0, spar, JOINT_LENGTH["tail"])
         fin_ref = _spider(mesh, xyz[fin.ribs[0][column][0] - 1] * [1, 0, 1], fin_grids)
         zc = np.interp(frame_x, f["section_x_m"], f["section_z_m"])
@@ -381,7 +380,7 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
         _stub(mesh, fin_ref, boom_ref, np.array([1.0, 0.0, 0.0]))
         tip_point = xyz[fin.ribs[top][column][0] - 1] * [1, 0, 1]
         tip_ref = _spider(mesh, tip_point, joint_grids(fin, top, spar, JOINT_LENGTH["tail"]))
-        ht_column = ht.front_column if spar == "front" else ht.rear_column
+        ht_column = ht.spar_column(spar)
         ht_point = xyz[ht.ribs[centre][ht_column][len(ht.ribs[centre][ht_column]) // 2] - 1]
         ht_ref = _spider(mesh, ht_point, joint_grids(ht, centre, spar, JOINT_LENGTH["tail"]))
         _stub(mesh, tip_ref, ht_ref, np.array([0.0, 0.0, 1.0]))
@@ -404,10 +403,4 @@ def build_glider_mesh(config: dict, density: str) -> GliderMesh:
                 near = tree.query(point, k=12)[1]
             near = near[np.linspace(0, len(near) - 1, min(len(near), SPIDER_MAX_GRIDS)).astype(np.int64)]
             mass_grids[name] = _spider(mesh, point, candidates[near])
-    components = {name: name for name in ("wing_right", "wing_left", "htail", "fin", "fuselage")}
-    for name in ("wing_right", "wing_left", "htail", "fin"):
-        surface = {"wing_right": wing_surface(config), "wing_left": wing_surface(config, True),
-                   "htail": tail_h, "fin": tail_v}[name]
-        for control in surface.controls:
-            components[control.name] = name
-    return GliderMesh(mesh, surfaces, fuselage, mass_grids, components)
+    return GliderMesh(mesh, surfaces, mass_grids)
