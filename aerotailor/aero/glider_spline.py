@@ -9,9 +9,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from aerotailor.aero.gaf import force_points
 from aerotailor.aero.lattice import Lattice
-from aerotailor.aero.spline import SurfaceSpline
+from aerotailor.aero.spline import SurfaceSpline, box_matrices
 from aerotailor.structure.glider_mesh import GliderMesh
 from aerotailor.structure.model import StructuralModel
 
@@ -51,15 +50,7 @@ def glider_splines(glider: GliderMesh, model: StructuralModel, lattice: Lattice)
         index = model.points.index(grids)
         xyz = model.points.xyz[index]
         origin, axes = _plane(name, xyz)
-        spline = SurfaceSpline(xyz, origin, axes)
-        normal = spline.normal
-        # normal displacement of each grid: n · (T_cdᵀ u_cd) over its three translations
-        projection = np.einsum("j,gjc->gc", normal, model.points.cd_axes[index])  # (n_grids, 3)
-        dofs = model.points.dof_offset[index][:, None] + np.arange(3)
-        for matrix, points, rows in ((spline.displacement_matrix, force_points(lattice)[boxes], rows_g),
-                                     (spline.slope_matrix, lattice.collocation[boxes], rows_d)):
-            dense = matrix(points)  # (n_boxes_surface, n_grids)
-            values = dense[:, :, None] * projection[None]
-            where = (np.repeat(boxes, dofs.size), np.tile(dofs.ravel(), len(boxes)))
-            rows.append(sp.coo_matrix((values.ravel(), where), shape=(lattice.n, model.points.n_dof)))
+        g, d = box_matrices(SurfaceSpline(xyz, origin, axes), lattice, boxes, model.points, index)
+        rows_g.append(g)
+        rows_d.append(d)
     return sum(rows_g).tocsr(), sum(rows_d).tocsr()

@@ -130,10 +130,7 @@ def read_splines(path: str | Path, model: BDF, lattice: Lattice, structure) -> t
     SPLINE4 (boxes of an AELIST) surface splines through their SET1 grids, in the plane of their boxes
     (x along the chord, the normal of the boxes): the infinite-plate spline (METH = IPS, with DZ as its
     flexibility). Boxes no spline covers get zero rows. FORCE/DISP usage is not told apart."""
-    import scipy.sparse as sp
-
-    from aerotailor.aero.gaf import force_points
-    from aerotailor.aero.spline import SurfaceSpline
+    from aerotailor.aero.spline import SurfaceSpline, box_matrices
 
     unsupported = sorted({s.type for s in model.splines.values()} - {"SPLINE1", "SPLINE4"})
     if unsupported:
@@ -160,13 +157,9 @@ def read_splines(path: str | Path, model: BDF, lattice: Lattice, structure) -> t
         axes = np.array([x_axis, np.cross(normal, x_axis)])
         surface = SurfaceSpline(structure.points.xyz[index], lattice.corners[boxes[0], 0], axes,
                                 regularization=float(spline.dz or 0.0))
-        projection = np.einsum("j,gjc->gc", surface.normal, structure.points.cd_axes[index])
-        dofs = structure.points.dof_offset[index][:, None] + np.arange(3)
-        for matrix, points, rows in ((surface.displacement_matrix, force_points(lattice)[boxes], rows_g),
-                                     (surface.slope_matrix, lattice.collocation[boxes], rows_d)):
-            values = matrix(points)[:, :, None] * projection[None]
-            at = (np.repeat(boxes, dofs.size), np.tile(dofs.ravel(), len(boxes)))
-            rows.append(sp.coo_matrix((values.ravel(), at), shape=(lattice.n, structure.points.n_dof)))
+        g, d = box_matrices(surface, lattice, boxes, structure.points, index)
+        rows_g.append(g)
+        rows_d.append(d)
     if not rows_g:
         raise InputError(f"{path}: no SPLINE1/SPLINE4 card")
     return sum(rows_g).tocsr(), sum(rows_d).tocsr()
