@@ -8,21 +8,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
+import timeit
 
 import numpy as np
 from pyNastran.bdf.bdf import BDF
 
 from aerotailor.materials import Ply, Stacking
-
-
-def best_of(repeats: int, work) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        work()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
@@ -38,8 +29,11 @@ def main() -> None:
     t = rng.uniform(0.1e-3, 0.3e-3, (args.zones, args.plies))
     angles = rng.choice([0.0, 45.0, -45.0, 90.0], (args.zones, args.plies))
 
-    ours_props = best_of(5, lambda: stacking.properties(t, angles))
-    ours_all = best_of(5, lambda: (stacking.properties(t, angles), stacking.derivatives(t, angles)))
+    ours_props = min(timeit.repeat(lambda: stacking.properties(t, angles), number=1, repeat=5))
+    def both():
+        return stacking.properties(t, angles), stacking.derivatives(t, angles)
+
+    ours_all = min(timeit.repeat(both, number=1, repeat=5))
 
     model = BDF(debug=None)
     model.add_mat8(1, ply.E1, ply.E2, ply.nu12, ply.G12, ply.G13, ply.G23, rho=ply.rho)
@@ -48,7 +42,8 @@ def main() -> None:
         model.add_pcomp(zone + 1, [1] * args.plies, list(t[zone]), thetas=list(angles[zone]))
     model.cross_reference()
     pcomps = [model.properties[zone + 1] for zone in range(n_ref)]
-    reference = best_of(3, lambda: [p.get_ABD_matrices() for p in pcomps]) * args.zones / n_ref
+    per_pcomp = min(timeit.repeat(lambda: [p.get_ABD_matrices() for p in pcomps], number=1, repeat=3)) / n_ref
+    reference = per_pcomp * args.zones
 
     abd = stacking.properties(t[:n_ref], angles[:n_ref])
     ref_abd = np.array([p.get_ABD_matrices() for p in pcomps])

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import copy
 import json
-import time
+import timeit
 
 import numpy as np
 
@@ -24,15 +24,6 @@ def wing(n_boxes: int):
     return lattice_of([("left", left), ("right", right)])
 
 
-def best(function, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--boxes", type=int, nargs="+", default=[640, 2500, 5000])
@@ -43,9 +34,10 @@ def main() -> None:
         lattice = wing(n)
         grid = {"offset_j": lattice.collocation, "offset_P1": lattice.p1, "offset_P3": lattice.p3,
                 "N": lattice.normal, "A": lattice.area, "l": lattice.chord, "n": lattice.n}
-        ours = best(lambda lattice=lattice: aic(lattice, 0.5))
+        ours = min(timeit.repeat(lambda lattice=lattice: aic(lattice, 0.5), number=1, repeat=3))
         with np.errstate(all="ignore"):
-            theirs = best(lambda grid=grid: VLM.calc_Ajj(copy.deepcopy(grid), 0.5))
+            theirs = min(timeit.repeat(lambda grid=grid: VLM.calc_Ajj(copy.deepcopy(grid), 0.5), number=1,
+                                       repeat=3))
             reference, _ = VLM.calc_Ajj(copy.deepcopy(grid), 0.5)
         error = float(np.abs(aic(lattice, 0.5) - reference).max() / np.abs(reference).max())
         print(json.dumps({"boxes": lattice.n, "aerotailor_s": ours, "panelaero_s": theirs,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from aerotailor.aero.gaf import force_points
 from aerotailor.aero.lattice import Lattice
 
 
@@ -25,7 +26,7 @@ def normalwash_pitch_rate(lattice: Lattice, point: np.ndarray, chord: float) -> 
 def coefficients(lattice: Lattice, delta_cp: np.ndarray, point: np.ndarray, area: float, chord: float) -> dict:
     """CL (force along z) and Cm (nose-up about y through ``point``) of a Δc_p distribution."""
     force = (delta_cp * lattice.area)[:, None] * lattice.normal  # per q∞
-    arm = lattice.p1 + 0.5 * (lattice.p3 - lattice.p1) - point  # forces act on the bound vortex (1/4 chord)
+    arm = force_points(lattice) - point  # forces act on the bound vortex (1/4 chord)
     moment = np.cross(arm, force).sum(axis=0)
     return {"CL": float(force[:, 2].sum() / area), "Cm": float(moment[1] / (area * chord)),
             "CY": float(force[:, 1].sum() / area)}

@@ -16,7 +16,7 @@ import scipy.sparse.linalg as spla
 from aerotailor.errors import InputError
 from aerotailor.structure.model import StructuralModel
 
-ZERO_STIFFNESS = 1e-10  # a diagonal below this fraction of the largest of its kind (T or R) counts as zero
+ZERO_STIFFNESS = 1e-10  # a diagonal below this fraction of the largest of its grid's T (or R) counts as zero
 
 
 @dataclass
