@@ -68,7 +68,7 @@ def mpc_transform(model: StructuralModel) -> tuple[sp.csr_matrix, np.ndarray]:
 
 def _dof_name(model: StructuralModel, dof: int) -> str:
     offsets = model.points.dof_offset
-    index = int(np.searchsorted(offsets, dof, side="right") - 1)
+    index = int(model.points.point_of_dof(dof))
     kind = "SPOINT" if model.points.is_scalar[index] else "GRID"
     return f"{kind} {int(model.points.ids[index])} component {dof - offsets[index] + 1}"
 
@@ -91,7 +91,7 @@ def reduce(model: StructuralModel, stiffness: sp.csr_matrix, mass: sp.csr_matrix
     diag_k = np.abs(k_ff.diagonal())
     diag_m = np.abs(m_ff.diagonal())
     offsets = model.points.dof_offset
-    point = np.searchsorted(offsets, free, side="right") - 1
+    point = model.points.point_of_dof(free)
     component = free - offsets[point]
     is_rot = (component >= 3) & ~model.points.is_scalar[point]
     # per grid, translations and rotations apart (as Nastran's AUTOSPC): a DOF whose diagonal is below

@@ -61,7 +61,7 @@ def shell_quality(model: StructuralModel) -> dict:
     rigid = model.rigid
     if rigid.dependent:
         dofs = np.concatenate([np.asarray(rigid.dependent), *rigid.independent])
-        used[np.searchsorted(model.points.dof_offset, dofs, side="right") - 1] = True
+        used[model.points.point_of_dof(dofs)] = True
     return {"n_shells": int(len(shells.ids)), "quad_fraction": float(quads.mean()),
             "min_area_m2": float(area.min()), "max_aspect_ratio": float(np.nanmax(aspect)),
             "n_not_convex": int((~convex).sum()), "max_warp": float(warp.max()),

@@ -39,6 +39,10 @@ class Points:
             raise KeyError(f"{what} {int(ids[bad][0])} is not a GRID or SPOINT")
         return self._order[pos]
 
+    def point_of_dof(self, dofs: np.ndarray | int) -> np.ndarray:
+        """Index of the point each global DOF belongs to."""
+        return np.searchsorted(self.dof_offset, dofs, side="right") - 1
+
     def dof(self, ids: np.ndarray | list[int], components: np.ndarray | list[int], what: str = "point") -> np.ndarray:
         """Global DOF numbers of (point id, component 1..6); component 0 or 1 for scalar points."""
         idx = self.index(ids, what)
