@@ -6,7 +6,6 @@ eigen solve that cannot separate two modes) is recorded as failed and the sweep 
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +15,7 @@ from openmdao.utils.mpi import MPI
 from tailoring_setup import POINTS, build_problem
 from tqdm import tqdm
 
-from aerotailor.post.files import save_figure
+from aerotailor.post.files import save_figure, write_json
 
 OUTPUTS = {"tip_pullup_mm": ("g.deformation.tip_deflection", "mm", -1),
            "twist86_pullup_deg": ("g.deformation.twist86", "deg", -1),
@@ -65,30 +64,29 @@ def main() -> None:
     problem.setup()
     problem.run_driver()
     problem.cleanup()
+    if MPI is not None:
+        MPI.COMM_WORLD.barrier()  # every rank's recorder closed before rank 0 reads them
     if not rank0:
         return
-    cases = []
-    for file in sorted(args.out.glob("doe.sql*")):
-        if file.suffix == ".sql" or file.name.split("_")[-1].isdigit():
-            try:
-                reader = om.CaseReader(str(file))
-            except Exception:  # the metadata file of a parallel run
-                continue
-            cases += [c for c in reader.get_cases("driver")]
     rows = []
-    for case in cases:
-        row = {"success": bool(case.success)}
-        if case.success:
-            for name, (path, units, index) in OUTPUTS.items():
-                row[name] = float(np.ravel(case.get_val(path, units=units))[index])
-        rows.append(row)
+    for file in sorted(args.out.glob("doe.sql*")):  # doe.sql, or doe.sql_<rank> per process of a parallel run
+        rank = file.name.rsplit("_", 1)[-1]
+        if file.suffix != ".sql" and not rank.isdigit():
+            continue  # the metadata file of a parallel run
+        for case in om.CaseReader(str(file)).get_cases("driver"):
+            row = {"success": bool(case.success), "rank": int(rank) if rank.isdigit() else 0,
+                   "design": {name: np.ravel(value).tolist() for name, value in case.get_design_vars().items()}}
+            if case.success:
+                for name, (path, units, index) in OUTPUTS.items():
+                    row[name] = float(np.ravel(case.get_val(path, units=units))[index])
+            rows.append(row)
     good = [r for r in rows if r["success"]]
     if good:
         _pairs(args.out / "pairs.png", good)
     result = {"n_cases": len(rows), "n_failed": len(rows) - len(good), "cases": rows,
               "flight_points": [{"speed_kmh": p.speed_kmh, "nz": p.n_z} for p in POINTS],
               "files": {"recorder": recorder.name, "pairs_png": "pairs.png"}}
-    (args.out / "results.json").write_text(json.dumps(result, indent=1))
+    write_json(args.out / "results.json", result)
     print(f"{len(rows)} cases, {len(rows) - len(good)} failed; wrote {args.out / 'results.json'}")
 
 

@@ -5,14 +5,13 @@ the twist at 86 % span and the elevator within bounds at every flight point; SLS
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 from tailoring_setup import POINTS, build_problem
 
-from aerotailor.post.files import save_figure
+from aerotailor.post.files import save_figure, write_json
 
 
 def _state(problem, tip_limit: float, twist_limit: float, elevator_limit: float) -> dict:
@@ -36,15 +35,23 @@ def main() -> None:
     parser.add_argument("--twist-limit-deg", type=float, default=1.5, help="|twist at 86 %% span| limit (deg)")
     parser.add_argument("--elevator-limit-deg", type=float, default=10.0, help="|elevator| limit (deg)")
     parser.add_argument("--maxiter", type=int, default=60)
+    parser.add_argument("--zones", type=int, nargs="+", help="design zones varied (default: all; 0 = root)")
+    parser.add_argument("--variables", choices=("both", "thickness", "angle"), default="both",
+                        help="which ply variables the optimiser varies")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=args.maxiter, tol=1e-6, disp=True)
     problem, data = build_problem(args.out, driver=driver)
     model = problem.model
-    for z, thickness in enumerate(data.thickness):
-        model.add_design_var(f"g.zone{z}.ply_thickness", lower=0.05e-3, upper=1.0e-3, ref=np.mean(thickness),
-                             units="m")
-        model.add_design_var(f"g.zone{z}.ply_angle", lower=-90.0, upper=90.0, ref=45.0, units="deg")
+    zones = range(len(data.thickness)) if args.zones is None else args.zones
+    for z in zones:
+        if not 0 <= z < len(data.thickness):
+            parser.error(f"--zones {z}: the design zones are 0..{len(data.thickness) - 1} ({data.zone_names})")
+        if args.variables != "angle":
+            model.add_design_var(f"g.zone{z}.ply_thickness", lower=0.05e-3, upper=1.0e-3,
+                                 ref=np.mean(data.thickness[z]), units="m")
+        if args.variables != "thickness":
+            model.add_design_var(f"g.zone{z}.ply_angle", lower=-90.0, upper=90.0, ref=45.0, units="deg")
     model.add_objective("g.mass.structural_mass", ref=10.0, units="kg")
     problem.driver.add_recorder(om.SqliteRecorder(str(args.out / "tailor_wing.sql")))
     problem.driver.recording_options["includes"] = ["g.mass.structural_mass"]
@@ -73,13 +80,13 @@ def main() -> None:
                for case in (om.CaseReader(str(args.out / "tailor_wing.sql")).get_cases("driver"))]
     _figures(args.out, history, initial, final)
     result = {"initial": initial, "final": final, "optimizer": optimizer, "design": design,
-              "zones": list(data.zone_names),
+              "zones": list(data.zone_names), "design_zones": list(zones), "variables": args.variables,
               "limits": {"tip_deflection_pullup_mm": tip_limit, "twist86_deg": args.twist_limit_deg,
                          "elevator_deg": args.elevator_limit_deg},
               "flight_points": [{"speed_kmh": p.speed_kmh, "nz": p.n_z} for p in POINTS],
               "files": {"recorder": "tailor_wing.sql", "convergence_png": "convergence.png",
                         "deformation_png": "before_after.png"}}
-    (args.out / "results.json").write_text(json.dumps(result, indent=1))
+    write_json(args.out / "results.json", result)
     print(f"structural mass {initial['objective']:.3f} kg -> {final['objective']:.3f} kg, feasible "
           f"{final['feasible']} ({optimizer['message']}); wrote {args.out / 'results.json'}")
 

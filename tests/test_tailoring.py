@@ -53,22 +53,26 @@ def test_group_equals_the_core_trim(problem) -> None:
 def test_total_derivatives_against_finite_differences(problem) -> None:
     """compute_totals (analytic through every component: CLT, Nelson's eigenvector derivatives, the GAF,
     the trim's own solve) against central differences of the whole model for every ply thickness and
-    angle of the three zones. The reference has its own error: an angle step moves the outputs by 1e-8
-    of themselves, where the iterative eigen solve's noise shows; so each difference is taken at relative
-    steps h and 2h and the analytic value must lie within a fraction of the block's largest entry plus twice
-    the two differences' disagreement (their error estimate): 1e-5 for the thicknesses (the issue's
-    figure), 2e-4 for the angles. The angle derivatives miss the issue's 1e-5: a few entries (the
-    elevator's on zone 2's plies) differ by up to 9e-5 of the block's largest while the differences
-    agree with each other to 1e-5; the cause is not found yet (see the issue note)."""
+    angle of the three zones, to 1e-5 of the block's largest entry (the issue's figure).
+
+    The reference has its own error. Thicknesses: differences at relative steps h and 2h, and the analytic
+    value must lie within 1e-5 of the block's largest entry plus twice the two differences' disagreement
+    (their error estimate). Angles: an angle moves the outputs so little that small steps drown in the
+    rounding of the eigen solve (at steps of 0.05° the differences of the mode shapes alone are off by
+    1e-3, growing as 1/h, and tightening the solver's tolerance from 1e-10 to 1e-14 does not change
+    that: it is rounding, not convergence); so the steps are 1° and 2°
+    and their truncation error, O(h²), is removed by Richardson extrapolation, (4 D(1°) − D(2°)) / 3,
+    which agrees with Nelson's mode-shape derivatives to 1e-6 at ModalComp's output (checked aside)."""
     p, data = problem
     wrt = [f"g.zone{z}.{name}" for z in range(len(data.stackings)) for name in ("ply_thickness", "ply_angle")]
     analytic = p.compute_totals(of=list(OUTPUTS), wrt=wrt)
     for name in wrt:
+        angle = "angle" in name
         base = p.get_val(name).copy()
         for i in range(base.size):
             estimates = []
             for h in (1e-3, 2e-3):
-                step = h * max(abs(base.flat[i]), 1e-3 if "thickness" in name else 1.0)
+                step = 1000.0 * h if angle else h * max(abs(base.flat[i]), 1e-3)
                 values = []
                 for sign in (1.0, -1.0):
                     trial = base.copy()
@@ -82,6 +86,8 @@ def test_total_derivatives_against_finite_differences(problem) -> None:
                 exact = analytic[o, name][:, i]
                 fd, fd2 = estimates[0][o], estimates[1][o]
                 scale = max(np.abs(analytic[o, name]).max(), 1e-300)
-                share = 1e-5 if "thickness" in name else 2e-4
-                assert np.all(np.abs(exact - fd) <= share * scale + 2 * np.abs(fd - fd2) + 1e-14), (o, name, i)
+                if angle:
+                    assert np.all(np.abs(exact - (4.0 * fd - fd2) / 3.0) <= 1e-5 * scale + 1e-14), (o, name, i)
+                else:
+                    assert np.all(np.abs(exact - fd) <= 1e-5 * scale + 2 * np.abs(fd - fd2) + 1e-14), (o, name, i)
     p.run_model()
