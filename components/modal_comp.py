@@ -38,15 +38,16 @@ class ModalComp(om.ExplicitComponent):
         self.declare_partials(["omega2", "mode_shapes"], ["A", "B", "D", "transverse_shear", "mass_per_area"])
 
     def _solve(self, inputs, derivatives: bool):
-        """The modes of these inputs, cached; the derivatives (Nelson's solves) only when asked for, so that
-        evaluations without partials (finite differences, a DOE) pay for the eigen solve alone."""
+        """The modes of these inputs, cached; the derivatives (Nelson's solves, from the cached eigenpairs)
+        only when asked for, so that evaluations without partials (finite differences, a DOE) pay for the
+        eigen solve alone."""
         key = b"".join(np.ascontiguousarray(inputs[n]).tobytes()
                        for n in ("A", "B", "D", "transverse_shear", "mass_per_area"))
-        if self._cache is None or self._cache[0] != key or (derivatives and not self._cache[1].derivatives):
-            result = self.options["zoned"].solve(inputs["A"], inputs["B"], inputs["D"], inputs["transverse_shear"],
-                                                 inputs["mass_per_area"], derivatives=derivatives)
-            self._cache = (key, result)
-        return self._cache[1]
+        zoned = self.options["zoned"]
+        if self._cache is None or self._cache[0] != key:
+            self._cache = (key, zoned.solve(inputs["A"], inputs["B"], inputs["D"], inputs["transverse_shear"],
+                                            inputs["mass_per_area"], derivatives=False))
+        return zoned.differentiate(self._cache[1]) if derivatives else self._cache[1]
 
     def compute(self, inputs, outputs) -> None:
         try:

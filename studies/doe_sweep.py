@@ -12,7 +12,7 @@ import numpy as np
 import openmdao.api as om
 from openmdao.drivers.doe_generators import DOEGenerator
 from openmdao.utils.mpi import MPI
-from tailoring_setup import POINTS, build_problem
+from tailoring_setup import POINTS, DOEDriver, build_problem
 from tqdm import tqdm
 
 from aerotailor.post.files import save_figure, write_json
@@ -45,7 +45,7 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     generator = om.LatinHypercubeGenerator(samples=args.samples, seed=args.seed)
     rank0 = MPI is None or MPI.COMM_WORLD.rank == 0
-    driver = om.DOEDriver(ProgressGenerator(generator, args.samples, rank0))
+    driver = DOEDriver(ProgressGenerator(generator, args.samples, rank0))
     driver.options["run_parallel"] = args.parallel
     driver.options["procs_per_model"] = 1
     problem, data = build_problem(args.out, driver=driver)

@@ -20,3 +20,17 @@ def build_problem(out: Path, mesh: str = "coarse", n_modes: int = 12, driver=Non
     if driver is not None:
         problem.driver = driver
     return problem, data
+
+
+class DOEDriver(om.DOEDriver):
+    """OpenMDAO's DOEDriver, with each case's success recorded: in OpenMDAO 3.41 it sets the case's
+    success flag and message (0 after an AnalysisError or another exception) but hands the recorder a
+    fresh metadata record, so every case reads as a success; its AnalysisDriver passes its own, as here."""
+
+    def _get_recorder_metadata(self, case_name: str) -> dict:
+        metadata = getattr(self, "_metadata", None)
+        if metadata is None:
+            return super()._get_recorder_metadata(case_name)
+        metadata["name"] = case_name
+        return metadata
+

@@ -80,17 +80,18 @@ def test_doe_sweep_in_parallel_under_mpi(tmp_path) -> None:
 
 
 def test_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path) -> None:
-    """A DOE case with zero-thickness skin plies (no stiffness: the eigen solve fails) is recorded as failed
-    (ModalComp raises OpenMDAO's AnalysisError) and the cases after it still run and succeed."""
+    """A DOE case with zero-thickness skin plies is recorded as failed
+    (LaminateComp refuses the thickness; the study's DOEDriver records the case's success flag, which
+    OpenMDAO 3.41's does not) and the cases after it still run and succeed."""
     import openmdao.api as om
 
     sys.path.insert(0, str(STUDIES))
-    from tailoring_setup import build_problem
+    from tailoring_setup import DOEDriver, build_problem
 
     recorder = tmp_path / "cases.sql"
     problem, data = build_problem(tmp_path, driver=None)
     thickness = data.thickness[0]
-    problem.driver = om.DOEDriver(om.ListGenerator([[("g.zone0.ply_thickness", t)] for t in
+    problem.driver = DOEDriver(om.ListGenerator([[("g.zone0.ply_thickness", t)] for t in
                                                     (thickness, 0.0 * thickness, 1.1 * thickness)]))
     problem.model.add_design_var("g.zone0.ply_thickness", lower=0.0, upper=1e-3, units="m")
     problem.model.add_objective("g.mass.structural_mass", units="kg")

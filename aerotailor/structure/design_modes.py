@@ -18,11 +18,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from aerotailor.errors import InputError
 from aerotailor.structure.assembly import assemble, mass_matrix, shell_subset, stiffness_matrix
 from aerotailor.structure.constraints import reduce
+from aerotailor.structure.eigensolver import PencilFactor
 from aerotailor.structure.model import StructuralModel
 from aerotailor.structure.modes import solve_eigen
 
@@ -49,12 +49,17 @@ def _unit_constitutive(block: str, i: int, j: int) -> tuple[np.ndarray, np.ndarr
 
 @dataclass
 class DesignModes:
-    """Elastic modes and their derivatives: ``omega2`` (n,), ``shapes`` (n_out, n); ``d*_dA`` etc. as
-    (..., zones, 3, 3) and ``d*_dmass`` (..., zones), with respect to each input entry as given."""
+    """Elastic modes of one design: ``omega2`` (n,), ``shapes`` (n_out, n); the free-set matrices and
+    eigenvectors they came from, so that the derivatives can follow without a second eigen solve;
+    ``derivatives`` (``d*_dA`` etc. as (..., zones, 3, 3), ``d*_dmass`` (..., zones), with respect to each
+    input entry as given) once :meth:`ZonedModes.differentiate` has run."""
 
     omega2: np.ndarray
     shapes: np.ndarray
-    derivatives: dict[str, np.ndarray]
+    stiffness: sp.csr_matrix
+    mass: sp.csr_matrix
+    vectors: np.ndarray
+    derivatives: dict[str, np.ndarray] | None = None
 
 
 class ZonedModes:
@@ -113,26 +118,32 @@ class ZonedModes:
         return k, m
 
     def solve(self, a, b, d, h, mass, derivatives: bool = True) -> DesignModes:
-        params = self.parameters(a, b, d, h)
-        k, m = self.matrices(params, mass)
+        """The elastic modes (after the n_skip lowest) of the design, each signed so that its largest
+        free-set component is positive; with ``derivatives`` their derivatives too."""
+        k, m = self.matrices(self.parameters(a, b, d, h), mass)
         values, vectors = solve_eigen(k, m, self.n_skip + self.n_modes, tolerance=self.tolerance)
         values, vectors = values[self.n_skip:], vectors[:, self.n_skip:]
         biggest = np.argmax(np.abs(vectors), axis=0)
         vectors = vectors * np.sign(vectors[biggest, np.arange(vectors.shape[1])])
-        shapes = self.output_rows @ vectors
-        if not derivatives:
-            return DesignModes(values, shapes, {})
-        return DesignModes(values, shapes, self._derivatives(k, m, values, vectors, biggest))
+        modes = DesignModes(values, self.output_rows @ vectors, k, m, vectors)
+        return self.differentiate(modes) if derivatives else modes
 
-    def _derivatives(self, k, m, values, vectors, biggest) -> dict[str, np.ndarray]:
+    def differentiate(self, modes: DesignModes) -> DesignModes:
+        """``modes`` with their derivatives (computed once)."""
+        if modes.derivatives is None:
+            modes.derivatives = self._derivatives(modes.stiffness, modes.mass, modes.omega2, modes.vectors)
+        return modes
+
+    def _derivatives(self, k, m, values, vectors) -> dict[str, np.ndarray]:
         nz, n_par, n_modes = self.n_zones, len(PARAMETERS), len(values)
+        biggest = np.argmax(np.abs(vectors), axis=0)
         gaps = np.diff(values)
         if np.any(gaps <= 1e-8 * np.abs(values[1:])):
             raise InputError("repeated eigenvalues among the design modes: their derivatives are not defined")
         d_omega = np.zeros((n_modes, nz, n_par + 1))
         d_shape = np.zeros((len(self.output_dofs), n_modes, nz, n_par + 1))
-        n = k.shape[0]
         n_k = nz * n_par
+        pencil = PencilFactor(k, m)
         for mode in range(n_modes):
             lam, phi = values[mode], vectors[:, mode]
             # columns: the n_k stiffness parameters (dM = 0), then the zone masses (dK = 0)
@@ -141,11 +152,8 @@ class ZonedModes:
             rhs_base = np.hstack([dk_phi, -lam * dm_phi])  # (dK − λ dM) φ
             dlam = phi @ rhs_base
             rhs = -(rhs_base - np.outer(m @ phi, dlam))
-            keep = np.ones(n, bool)
-            keep[biggest[mode]] = False
-            system = (k - lam * m).tocsc()[keep][:, keep]
-            v = np.zeros((n, rhs.shape[1]))
-            v[keep] = spla.splu(system.tocsc()).solve(rhs[keep])
+            rhs[biggest[mode]] = 0.0  # v there is zero: K − λM without that DOF is nonsingular
+            v = pencil.factor(lam, biggest[mode:mode + 1], f"Nelson's system of mode {mode + 1}")(rhs)
             c = -(phi @ (m @ v))
             c[n_k:] -= 0.5 * (phi @ dm_phi)
             dphi = self.output_rows @ (v + np.outer(phi, c))

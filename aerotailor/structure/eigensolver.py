@@ -15,6 +15,7 @@ installed, SuperLU otherwise.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 
 import numpy as np
@@ -27,6 +28,10 @@ from aerotailor.errors import InputError
 try:  # PARDISO from Intel MKL (x86-64 wheels); SuperLU is the portable fallback
     import pypardiso
     from pypardiso.pardiso_wrapper import PyPardisoError
+
+    # each PyPardisoSolver looks for MKL's library by searching the whole environment (0.2 s) unless
+    # PYPARDISO_MKL_RT names it: search once
+    os.environ.setdefault("PYPARDISO_MKL_RT", pypardiso.PyPardisoSolver().libmkl._name)
 except ImportError:  # pragma: no cover - depends on the platform
     pypardiso = None
 
@@ -38,18 +43,20 @@ class EigenError(InputError):
 Solver = Callable[[np.ndarray], np.ndarray]
 
 
-def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
-    """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
+def factorize(matrix: sp.spmatrix, source: str, sigma: float, definite: bool = True) -> Solver:
+    """A solver X ↦ A⁻¹ X (X of shape n × p) for the symmetric A = K − σM, positive definite unless
+    ``definite`` is False (then PARDISO's symmetric indefinite factorisation, Bunch-Kaufman pivoting)."""
     if pypardiso is not None:
         upper = sp.triu(matrix, format="csr")
         upper.sort_indices()
-        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite
+        solver = pypardiso.PyPardisoSolver(mtype=2 if definite else -2)  # real symmetric (indefinite: −2)
         solver.set_iparm(1, 1)  # user iparm; iparm(2) = 3: parallel nested-dissection ordering
         solver.set_iparm(2, 3)
         try:
             solver.factorize(upper)
         except PyPardisoError as exc:
-            raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "
+            kind = "positive definite" if definite else "nonsingular"
+            raise EigenError(f"{source}: K − σM is not {kind} at σ = {sigma:.4g} ({exc}): a mechanism "
                              "without mass, or negative stiffness or mass") from None
 
         def solve(rhs: np.ndarray) -> np.ndarray:
@@ -62,6 +69,59 @@ def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
         raise EigenError(f"{source}: K − σM is singular at σ = {sigma:.4g} ({exc}): a mechanism without mass?") \
             from None
     return lu.solve
+
+
+class PencilFactor:
+    """Factorisations of A = K − λM for a sequence of λ on one sparsity pattern (the union of K's and M's),
+    each with some DOFs pinned (their rows and columns replaced by the identity, so that the pattern stays
+    the same): PARDISO's ordering and symbolic analysis (phase 11, three quarters of a factorisation here)
+    once, then only the numerical factorisation (phase 22) and the solves (33) per λ — pypardiso's public
+    ``factorize`` would analyse every time. SuperLU (a fresh factorisation each time) where PARDISO is
+    absent."""
+
+    def __init__(self, stiffness: sp.spmatrix, mass: sp.spmatrix) -> None:
+        k_upper, m_upper = (sp.triu(x, format="csr") for x in (stiffness, mass))
+        self.pattern = (abs(k_upper) + abs(m_upper)).tocsr()
+        self.pattern.sort_indices()
+        n = self.pattern.shape[0]
+        rows = np.repeat(np.arange(n), np.diff(self.pattern.indptr))
+        keys = rows * n + self.pattern.indices
+        self._k, self._m = (self._on_pattern(x, keys, n) for x in (k_upper, m_upper))
+        self._rows = rows
+        self._solver = None
+        if pypardiso is not None:
+            self._solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite
+            self._solver.set_iparm(1, 1)
+            self._solver.set_iparm(2, 3)
+            self._call(11, np.zeros((n, 1)))
+
+    @staticmethod
+    def _on_pattern(upper: sp.csr_matrix, keys: np.ndarray, n: int) -> np.ndarray:
+        upper = upper.tocoo()
+        values = np.zeros(len(keys))
+        values[np.searchsorted(keys, upper.row.astype(np.int64) * n + upper.col)] = upper.data
+        return values
+
+    def _call(self, phase: int, rhs: np.ndarray) -> np.ndarray:
+        self._solver.set_phase(phase)
+        try:
+            return self._solver._call_pardiso(self.pattern, rhs)
+        except PyPardisoError as exc:
+            raise EigenError(f"PARDISO phase {phase} failed on K − λM ({exc})") from None
+
+    def factor(self, shift: float, pinned: np.ndarray, source: str) -> Solver:
+        """A solver X ↦ A⁻¹ X for A = K − shift·M with the ``pinned`` DOFs' rows and columns replaced by
+        the identity (their solution is the right-hand side's entry there, zero in Nelson's method)."""
+        data = self._k - shift * self._m
+        hit = np.isin(self._rows, pinned) | np.isin(self.pattern.indices, pinned)
+        data[hit] = 0.0
+        data[hit & (self._rows == self.pattern.indices)] = 1.0
+        if self._solver is None:
+            upper = sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
+            return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift, definite=False)
+        self.pattern.data = data
+        self._call(22, np.zeros((self.pattern.shape[0], 1)))
+        return lambda rhs: self._call(33, np.asfortranarray(rhs))
 
 
 def mass_operator(mass: sp.spmatrix) -> Callable[[np.ndarray], np.ndarray]:
