@@ -67,11 +67,14 @@ def main() -> None:
     problem.setup()
     problem.run_model()
     initial = _state(problem, tip_limit, args.twist_limit_deg, args.elevator_limit_deg)
-    failed = problem.run_driver()
+    problem.run_driver()
     problem.run_model()
     outcome = problem.driver.result
-    optimizer = {"success": bool(getattr(outcome, "success", not failed)),
-                 "message": str(getattr(outcome, "message", "")), "iterations": int(getattr(outcome, "nit", -1))}
+    scipy_result = problem.driver._scipy_optimize_result or {}  # SciPy's OptimizeResult (a dict)
+    optimizer = {"success": bool(outcome.success), "message": str(scipy_result.get("message", outcome.exit_status)),
+                 "iterations": int(scipy_result.get("nit", outcome.iter_count)), "model_evaluations":
+                 int(outcome.model_evals), "derivative_evaluations": int(outcome.deriv_evals),
+                 "runtime_s": round(float(outcome.runtime), 1)}
     final = _state(problem, tip_limit, args.twist_limit_deg, args.elevator_limit_deg)
     design = {f"zone{z}": {"thickness_mm": (problem.get_val(f"g.zone{z}.ply_thickness", units="mm")[0]).tolist(),
                            "angle_deg": problem.get_val(f"g.zone{z}.ply_angle", units="deg")[0].tolist()}

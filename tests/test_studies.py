@@ -30,6 +30,24 @@ def test_doe_sweep_records_cases(tmp_path) -> None:
     assert (tmp_path / "pairs.png").stat().st_size > 1000 and (tmp_path / "doe.sql").is_file()
 
 
+def test_tailor_wing_short_optimisation(tmp_path) -> None:
+    """A short SLSQP run on analytic totals: the outer skin zone's ply thicknesses only. It converges (about 9
+    iterations) to a lighter skin with every constraint met: the pull-up tip deflection at its limit (the
+    baseline's) and the twist and elevator within bounds; results.json keeps the issue's contract."""
+    _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "25", "--out", str(tmp_path))
+    data = json.loads((tmp_path / "results.json").read_text())
+    initial, final = data["initial"], data["final"]
+    assert data["optimizer"]["success"] and initial["feasible"] and final["feasible"]
+    assert final["objective"] < initial["objective"] - 1.0  # kg: a real saving (1.9 kg seen)
+    limit = data["limits"]["tip_deflection_pullup_mm"]
+    assert limit == pytest.approx(initial["constraints"]["tip_deflection_pullup_mm"], rel=1e-9)
+    assert final["constraints"]["tip_deflection_pullup_mm"] == pytest.approx(limit, rel=1e-4)  # active
+    assert max(abs(t) for t in final["constraints"]["twist86_deg"]) <= data["limits"]["twist86_deg"] + 1e-3
+    assert data["design_zones"] == [2] and data["variables"] == "thickness"
+    for name in ("convergence_png", "deformation_png", "recorder"):
+        assert (tmp_path / data["files"][name]).stat().st_size > 1000
+
+
 def test_n2_writes_html(tmp_path) -> None:
     """The N2 page of the tailoring model: OpenMDAO's viewer with the model's data embedded (compressed)."""
     _run("n2.py", "--out", str(tmp_path))
