@@ -25,7 +25,7 @@ OUTPUTS = ["g.trim.alpha", "g.trim.elevator", "g.deformation.tip_deflection", "g
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--modes", type=int, default=12)
+    parser.add_argument("--modes", type=int, default=24)
     parser.add_argument("--mode", choices=("rev", "fwd"), default="rev", help="OpenMDAO derivative mode")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:

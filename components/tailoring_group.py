@@ -11,6 +11,7 @@ from aerotailor.components.laminate_comp import LaminateComp
 from aerotailor.components.mass_comp import MassComp
 from aerotailor.components.modal_aero_comp import ModalAeroComp
 from aerotailor.components.modal_comp import ModalComp
+from aerotailor.components.root_bending_comp import RootBendingComp
 from aerotailor.components.trim_comp import TrimComp
 from aerotailor.components.zone_stack_comp import ZoneStackComp
 
@@ -18,7 +19,8 @@ from aerotailor.components.zone_stack_comp import ZoneStackComp
 class TailoringGroup(om.Group):
     """Design variables ``zone{z}.ply_thickness`` (m) and ``zone{z}.ply_angle`` (deg) of each design zone;
     outputs ``trim.alpha``, ``trim.elevator`` (rad), ``deformation.tip_deflection`` (m),
-    ``deformation.twist86``, ``deformation.tailboom`` (rad) per flight point, ``mass.mass``,
+    ``deformation.twist86``, ``deformation.tailboom`` (rad), ``bending.root_bending`` (N*m) per flight point,
+    ``mass.mass``,
     ``mass.structural_mass`` (kg) and ``mass.x_cg`` (m). The geometry-only data (AIC, splines, the zones'
     basis matrices) come built in ``data``."""
 
@@ -52,15 +54,26 @@ class TailoringGroup(om.Group):
         self.connect("modes.omega2", "trim.omega2")
         self.connect("mass.mass", "trim.mass")
         self.connect("mass.x_cg", "trim.x_cg")
-        self.set_input_defaults("trim.speed", data.speed, units="m/s")
-        self.set_input_defaults("trim.density", data.density, units="kg/m**3")
-        self.set_input_defaults("trim.nz", data.nz)
+        self.set_input_defaults("speed", data.speed, units="m/s")
+        self.set_input_defaults("density", data.density, units="kg/m**3")
+        self.set_input_defaults("nz", data.nz)
         self.set_input_defaults("trim.lift_r", data.lift_r, units="m**2")
         self.set_input_defaults("trim.moment_r", data.moment_r, units="m**3")
         self.add_subsystem("deformation", DeformationComp(matrix=data.output_matrix, first_row=data.n_spline,
                                                           n_points=n_points, n_modes=n_modes))
         self.connect("modes.mode_shapes", "deformation.mode_shapes")
         self.connect("trim.eta", "deformation.eta")
+        self.add_subsystem("bending", RootBendingComp(n_points=n_points, n_modes=n_modes, bending_r=data.bending_r,
+                                                      reference_chord=float(data.chord),
+                                                      mass_moment0=float(data.wing_mass_moment0),
+                                                      zone_moment=data.zone_moment,
+                                                      mass_per_area0=data.mass_per_area0))
+        for name in ("eta", "alpha", "elevator"):
+            self.connect(f"trim.{name}", f"bending.{name}")
+        self.connect("aero.bending_e", "bending.bending_e")
+        self.connect("zones.mass_per_area", "bending.mass_per_area")
+        self.promotes("trim", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
+        self.promotes("bending", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
         for z in range(nz):
             self.set_input_defaults(f"zone{z}.ply_thickness", data.thickness[z][None, :], units="m")
             self.set_input_defaults(f"zone{z}.ply_angle", data.angle[z][None, :], units="deg")

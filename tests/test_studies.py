@@ -19,13 +19,13 @@ def _run(script: str, *args: str) -> None:
 
 def test_doe_sweep_records_cases(tmp_path) -> None:
     """Three Latin-hypercube cases over the ply angles: all recorded, none failed, the pull-up tip deflection
-    of each case within 15 % of the baseline's 1 079 mm (angles ±30° move it by a few per cent) and the
+    of each case within 15 % of the baseline's 972 mm (angles ±30° move it by a few per cent) and the
     laminate mass unchanged (angles do not weigh)."""
     _run("doe_sweep.py", "--samples", "3", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     assert data["n_cases"] == 3 and data["n_failed"] == 0
     for case in data["cases"]:
-        assert abs(case["tip_pullup_mm"] / 1079.4 - 1) < 0.15
+        assert abs(case["tip_pullup_mm"] / 972.1 - 1) < 0.15
         assert case["structural_mass_kg"] == data["cases"][0]["structural_mass_kg"]
     assert (tmp_path / "pairs.png").stat().st_size > 1000 and (tmp_path / "doe.sql").is_file()
 

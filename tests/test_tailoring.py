@@ -8,7 +8,7 @@ from aerotailor.aeroelastic.tailoring import FlightPoint, build_tailoring_data
 from aerotailor.aeroelastic.trim import ModalAero, trim
 
 OUTPUTS = ("g.trim.alpha", "g.trim.elevator", "g.deformation.tip_deflection", "g.deformation.twist86",
-           "g.mass.structural_mass")
+           "g.bending.root_bending", "g.mass.structural_mass")
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +18,7 @@ def problem(tmp_path_factory):
     from aerotailor.components.tailoring_group import TailoringGroup
 
     data = build_tailoring_data(None, "coarse", tmp_path_factory.mktemp("tailoring"),
-                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 4.0)], n_modes=12)
+                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 4.0)], n_modes=24)
     p = om.Problem()
     p.model.add_subsystem("g", TailoringGroup(data=data))
     p.setup()
@@ -50,19 +50,55 @@ def test_group_equals_the_core_trim(problem) -> None:
         assert p.get_val("g.deformation.tip_deflection")[k] == pytest.approx(tip, rel=1e-6)
 
 
+def test_design_modes_match_the_analysis_model(problem, tmp_path) -> None:
+    """At the baseline layup the zones' modes (laminates from the plies, the zones' non-structural mass
+    kept) are the glider's own elastic modes (hinges locked): each frequency at or above the glider's, the
+    first twelve within 3 %, as they must be: the design zones' shells go without the incompatible membrane modes (their
+    stiffness is then linear in A, B, D, H), a constraint that can only stiffen (seen: 0.8-2.6 % on the first twelve, up
+    to 3.5 % above; the first wing bending 1.710 against 1.690 Hz)."""
+    from aerotailor.structure.glider_model import build_glider
+    from aerotailor.structure.modes import normal_modes
+
+    p, data = problem
+    glider = build_glider(None, "coarse", tmp_path, lock_hinges=True)
+    full = normal_modes(glider.model, 6 + data.zoned.n_modes).frequencies_hz[6:]
+    zoned = np.sqrt(p.get_val("g.modes.omega2")) / (2 * np.pi)
+    assert np.all(zoned >= full * (1 - 1e-6)), np.round(zoned / full - 1, 4)  # Courant-Fischer, mode by mode
+    assert np.all(zoned[:12] <= 1.03 * full[:12]), np.round(zoned / full - 1, 4)
+
+
+def test_root_bending_equals_the_glider_sweep(problem, tmp_path) -> None:
+    """The group's root bending moment (the right wing's lift outboard of the root through the transposed
+    AIC, less the wing's inertia) against the core trim sweep, which takes the loads of the trimmed state
+    box by box in its own basis (20 symmetric elastic modes, not the group's 24 of either symmetry): within
+    1 %, and upward in the pull-up about n_z times the level-flight value (inertia relief aside)."""
+    from aerotailor.aeroelastic.glider_sweep import sweep
+    from aerotailor.aeroelastic.glider_trim import build_trim_model
+
+    p, data = problem
+    model = build_trim_model(None, "coarse", tmp_path)
+    group = p.get_val("g.bending.root_bending")
+    for k, (speed, n_z) in enumerate(zip(data.speed * 3.6, data.nz, strict=True)):
+        core = sweep(model, np.array([speed]), float(n_z), models=("elastic",), progress=False)
+        reference = core.rows[0]["root_bending_Nm"]
+        assert group[k] == pytest.approx(reference, rel=0.01), (speed, n_z)
+    assert group[1] > 3.0 * group[0] > 0
+
+
 def test_total_derivatives_against_finite_differences(problem) -> None:
     """compute_totals (analytic through every component: CLT, Nelson's eigenvector derivatives, the GAF,
-    the trim's own solve) against central differences of the whole model for every ply thickness and
-    angle of the three zones, to 1e-5 of the block's largest entry (the issue's figure).
+    the trim's own solve, the root bending) against central differences of the whole model for every ply
+    thickness and angle of the three zones, to 1e-5 of the block's largest entry (the issue's figure)
+    plus twice the reference's own error estimate.
 
-    The reference has its own error. Thicknesses: differences at relative steps h and 2h, and the analytic
-    value must lie within 1e-5 of the block's largest entry plus twice the two differences' disagreement
-    (their error estimate). Angles: an angle moves the outputs so little that small steps drown in the
-    rounding of the eigen solve (at steps of 0.05° the differences of the mode shapes alone are off by
-    1e-3, growing as 1/h, and tightening the solver's tolerance from 1e-10 to 1e-14 does not change
-    that: it is rounding, not convergence); so the steps are 1° and 2°
-    and their truncation error, O(h²), is removed by Richardson extrapolation, (4 D(1°) − D(2°)) / 3,
-    which agrees with Nelson's mode-shape derivatives to 1e-6 at ModalComp's output (checked aside)."""
+    Thicknesses: differences D(h), D(2h) at relative steps h = 1e-3; estimate |D(h) − D(2h)|. Angles move
+    the outputs so little that small steps drown in the rounding of the eigen solve (about 5e-10 of the
+    outputs; tightening the solver's tolerance from 1e-10 to 1e-13 does not change it: it is rounding, not
+    convergence), while the pull-up's α has large higher-order terms; so the steps are 0.5°, 1° and 2°,
+    the reference is the Richardson extrapolation R(1°) = (4 D(1°) − D(2°)) / 3 and its estimate
+    |R(1°) − R(0.5°)|. (Seen for the pull-up's α per zone 2's first ply angle: analytic 1.09073e-6 rad/deg,
+    R(1°) 1.08990e-6, R(0.5°) 1.09066e-6, D(0.1°) 1.09069e-6: the extrapolation from the larger steps is
+    the one the estimate has to cover.)"""
     p, data = problem
     wrt = [f"g.zone{z}.{name}" for z in range(len(data.stackings)) for name in ("ply_thickness", "ply_angle")]
     analytic = p.compute_totals(of=list(OUTPUTS), wrt=wrt)
@@ -70,9 +106,9 @@ def test_total_derivatives_against_finite_differences(problem) -> None:
         angle = "angle" in name
         base = p.get_val(name).copy()
         for i in range(base.size):
-            estimates = []
-            for h in (1e-3, 2e-3):
-                step = 1000.0 * h if angle else h * max(abs(base.flat[i]), 1e-3)
+            steps = (0.5, 1.0, 2.0) if angle else tuple(h * max(abs(base.flat[i]), 1e-3) for h in (1e-3, 2e-3))
+            differences = []
+            for step in steps:
                 values = []
                 for sign in (1.0, -1.0):
                     trial = base.copy()
@@ -80,14 +116,16 @@ def test_total_derivatives_against_finite_differences(problem) -> None:
                     p.set_val(name, trial)
                     p.run_model()
                     values.append({o: p.get_val(o).copy() for o in OUTPUTS})
-                estimates.append({o: (values[0][o] - values[1][o]) / (2 * step) for o in OUTPUTS})
+                differences.append({o: (values[0][o] - values[1][o]) / (2 * step) for o in OUTPUTS})
             p.set_val(name, base)
             for o in OUTPUTS:
                 exact = analytic[o, name][:, i]
-                fd, fd2 = estimates[0][o], estimates[1][o]
                 scale = max(np.abs(analytic[o, name]).max(), 1e-300)
                 if angle:
-                    assert np.all(np.abs(exact - (4.0 * fd - fd2) / 3.0) <= 1e-5 * scale + 1e-14), (o, name, i)
+                    fine, middle, coarse = (d[o] for d in differences)
+                    reference = (4.0 * middle - coarse) / 3.0
+                    estimate = np.abs(reference - (4.0 * fine - middle) / 3.0)
                 else:
-                    assert np.all(np.abs(exact - fd) <= 1e-5 * scale + 2 * np.abs(fd - fd2) + 1e-14), (o, name, i)
+                    reference, estimate = differences[0][o], np.abs(differences[0][o] - differences[1][o])
+                assert np.all(np.abs(exact - reference) <= 1e-5 * scale + 2 * estimate + 1e-14), (o, name, i)
     p.run_model()

@@ -5,7 +5,9 @@ flight point's Mach number, and the linear maps from mode shapes to the deformat
 
 Per flight point p the aerodynamic terms per q∞ for modes Φ_s (normal displacement DOFs of the spline
 grids): Q_ee = Φ_sᵀ W_p Φ_s with W_p = G_sᵀ diag(A) A_jj⁻¹ D_s; Q_er = Φ_sᵀ g_p (unit α, q̂, δ and the
-α = 0 shape); lift_e = Φ_sᵀ r_L and moment_e = Φ_sᵀ r_M (about the basic origin) with r = D_sᵀ A_jj⁻ᵀ (A n).
+α = 0 shape); lift_e = Φ_sᵀ r_L, moment_e = Φ_sᵀ r_M (about the basic origin) and bending_e = Φ_sᵀ r_B (the
+right wing's lift outboard of its root about the root, as :mod:`~aerotailor.aeroelastic.glider_trim`) with
+r = D_sᵀ A_jj⁻ᵀ w for the box weights w (area times normal component times arm).
 """
 
 from __future__ import annotations
@@ -51,9 +53,12 @@ class TailoringData:
     n_spline: int  # the first n_spline output DOFs are the spline DOFs
     output_matrix: np.ndarray  # (3, n_out - n_spline): tip deflection, twist86, tail boom per shape DOF
     work: np.ndarray  # (n_points, n_s, n_s)
-    rigid_forces: np.ndarray  # (n_points, n_s, 6): g (α, q̂, δ, shape), r_L, r_M
+    rigid_forces: np.ndarray  # (n_points, n_s, 7): g (α, q̂, δ, shape), r_L, r_M, r_B
     lift_r: np.ndarray  # (n_points, 4)
     moment_r: np.ndarray  # (n_points, 4), about the basic origin
+    bending_r: np.ndarray  # (n_points, 4): right-wing root bending per q∞ and unit α, q̂, δ, shape (m³)
+    wing_mass_moment0: float  # S_m0: the right wing's static moment of mass about its root (kg m)
+    zone_moment: np.ndarray  # Y_z: each zone's area moment about the root on the right wing (m³)
     speed: np.ndarray  # m/s
     density: np.ndarray
     nz: np.ndarray
@@ -91,14 +96,16 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     g_s, d_s = g_kg[:, spline_dofs].toarray(), d_jg[:, spline_dofs].toarray()
 
     mass = mass_matrix(model)
-    shape_dofs, output_matrix = _deformation_rows(glider, mass)
+    shape_dofs, output_matrix, root_y, wing_mass_moment = _deformation_rows(glider, mass)
     zoned = ZonedModes(model, design, len(zones), np.concatenate([spline_dofs, shape_dofs]), n_modes, n_skip=6,
                        tolerance=tolerance)
 
     chord = wing_planform(glider.config)["mac_m"]
     properties = mass_properties(model.points, mass)
     points_xyz = force_points(lattice)
-    works, forces, lift_r, moment_r = [], [], [], []
+    works, forces, lift_r, moment_r, bending_r = [], [], [], [], []
+    wing = (groups != "htail") & (groups != "fin") & (points_xyz[:, 1] > root_y)
+    bending_weights = lattice.area * np.where(wing, (points_xyz[:, 1] - root_y) * lattice.normal[:, 2], 0.0)
     for point in points:
         speed = point.speed_kmh / 3.6
         ajj = aic(lattice, speed / SPEED_OF_SOUND)
@@ -112,40 +119,48 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
                                          - points_xyz[:, 0] * lattice.normal[:, 2])
         r_lift = d_s.T @ np.linalg.solve(ajj.T, lift_weights)
         r_moment = d_s.T @ np.linalg.solve(ajj.T, moment_weights)
-        forces.append(np.column_stack([g_s.T @ (lattice.area[:, None] * pressures), r_lift, r_moment]))
+        r_bending = d_s.T @ np.linalg.solve(ajj.T, bending_weights)
+        forces.append(np.column_stack([g_s.T @ (lattice.area[:, None] * pressures), r_lift, r_moment, r_bending]))
         lift_r.append(lift_weights @ pressures)
         moment_r.append(moment_weights @ pressures)
-    area, x_centroid = _zone_areas(model, design, len(zones))
+        bending_r.append(bending_weights @ pressures)
+    area, x_centroid, zone_moment = _zone_areas(model, design, len(zones), root_y)
     mass0 = np.array([float(st.properties(lam.thicknesses[None], lam.angles_deg[None]).mass_per_area[0])
                       for st, lam in zip(stackings, laminates, strict=True)])  # the laminate alone (no NSM)
     return TailoringData(zoned, tuple(zones), stackings, [lam.thicknesses for lam in laminates],
                          [lam.angles_deg for lam in laminates], len(spline_dofs), output_matrix, np.array(works),
-                         np.array(forces), np.array(lift_r), np.array(moment_r),
+                         np.array(forces), np.array(lift_r), np.array(moment_r), np.array(bending_r),
+                         wing_mass_moment, zone_moment,
                          np.array([p.speed_kmh / 3.6 for p in points]), np.full(len(points), DENSITY),
                          np.array([p.n_z for p in points]), chord, properties.mass, properties.mass * properties.cg[0],
                          area, x_centroid, mass0)
 
 
-def _deformation_rows(glider, mass) -> tuple[np.ndarray, np.ndarray]:
-    """The translational DOFs of the grids the deformation outputs read, and the rows (3, n) that turn a
-    displacement of those DOFs into tip deflection (m), twist at 86 % span and tail-boom angle (rad)."""
+def _deformation_rows(glider, mass) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """The translational DOFs of the grids the deformation outputs read, the rows (3, n) that turn a
+    displacement of those DOFs into tip deflection (m), twist at 86 % span and tail-boom angle (rad), the
+    wing root's y and the right wing's static moment of mass about it (kg m)."""
     points = glider.model.points
     grids = output_grids(glider)
     dofs = np.unique((points.dof_offset[grids][:, None] + np.arange(3)).ravel())
     unit = np.zeros((points.n_dof, len(dofs)))
     unit[dofs, np.arange(len(dofs))] = 1.0
-    rows, _, _ = output_rows(glider, unit, mass)
-    return dofs, np.array([rows[name] for name in ("tip_deflection_m", "twist86_rad", "tailboom_rad")])
+    rows, root_y, wing_mass_moment = output_rows(glider, unit, mass)
+    return dofs, np.array([rows[name] for name in ("tip_deflection_m", "twist86_rad", "tailboom_rad")]), root_y, \
+        wing_mass_moment
 
 
-def _zone_areas(model, design: np.ndarray, n_zones: int) -> tuple[np.ndarray, np.ndarray]:
-    """Shell area and area-centroid x of each design zone (quads split into two triangles)."""
+def _zone_areas(model, design: np.ndarray, n_zones: int, root_y: float) -> tuple[np.ndarray, ...]:
+    """Shell area, area-centroid x and the area moment about the wing root of the right wing's part
+    (Σ area (y − y_root) over shells outboard of the root) of each design zone (quads as two triangles)."""
     xyz = model.points.xyz[model.shells.nodes]
     first = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
     second = 0.5 * np.linalg.norm(np.cross(xyz[:, 2] - xyz[:, 0], xyz[:, 3] - xyz[:, 0]), axis=1)
     second[model.shells.is_tria] = 0.0
     area = first + second
-    centre = xyz.mean(axis=1)[:, 0]
+    centre = xyz.mean(axis=1)
     zone_area = np.array([area[design == z].sum() for z in range(n_zones)])
-    zone_x = np.array([(area * centre)[design == z].sum() for z in range(n_zones)]) / zone_area
-    return zone_area, zone_x
+    zone_x = np.array([(area * centre[:, 0])[design == z].sum() for z in range(n_zones)]) / zone_area
+    arm = np.maximum(centre[:, 1] - root_y, 0.0)
+    zone_moment = np.array([(area * arm)[design == z].sum() for z in range(n_zones)])
+    return zone_area, zone_x, zone_moment

@@ -1,7 +1,8 @@
 """Normal modes as a function of laminate design, with exact eigenvalue and eigenvector derivatives.
 
 The shells of each design zone take their membrane, coupling, bending and transverse shear stiffness
-(A, B, D, H; material axes) and mass per area from the design; everything else stays as in the model.
+(A, B, D, H; material axes) and laminate mass per area from the design; everything else, their
+non-structural mass included, stays as in the model.
 Without incompatible membrane modes the element stiffness is linear in those matrices, so
 
     K_ff(x) = K0 + Σ_z Σ_p c_zp K_zp,   M_ff(x) = M0 + Σ_z m_z M_z
@@ -80,7 +81,12 @@ class ZonedModes:
         _, _, self.reduction = reduce(model, k_full, m_full)
         t = self.reduction.transform
         self.output_rows = t[self.output_dofs]
-        k0, m0 = assemble(fixed, incompatible_modes=False)
+        k0, m0 = assemble(fixed)
+        # the design zones' non-structural mass (NSM of their PCOMP/PSHELL) stays: only μ_z is designed
+        zone_shells = _select(shells, zones >= 0)
+        nsm_only = replace(zone_shells, mass_per_area=np.zeros_like(zone_shells.mass_per_area),
+                           thickness_ratio=np.ones_like(zone_shells.thickness_ratio))
+        m0 = m0 + mass_matrix(_only_shells(model, nsm_only))
         self.k0, self.m0 = (t.T @ k0 @ t).tocsr(), (t.T @ m0 @ t).tocsr()
         self.k_basis: list[list[sp.csr_matrix]] = []
         self.m_basis: list[sp.csr_matrix] = []
