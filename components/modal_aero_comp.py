@@ -5,11 +5,9 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
-from aerotailor.aero.gaf import quadratic_form_jacobian
-
 
 class ModalAeroComp(om.ExplicitComponent):
-    """Per flight point p, from the constant work matrices W_p (n_s, n_s) and force columns F_p (n_s, 6)
+    """Per flight point p, from the constant work matrices W_p (n_s, n_s) and force columns F_p (n_s, 7)
     (:class:`~aerotailor.aeroelastic.tailoring.TailoringData`): q_ee = Φᵀ W_p Φ, [q_er, lift_e, moment_e,
     bending_e] = Φᵀ F_p (columns α, q̂, δ, shape; lift; moment about the origin; right-wing root bending),
     with Φ the first ``n_spline`` rows of ``mode_shapes`` (the rest are for other outputs). Units as
@@ -31,37 +29,42 @@ class ModalAeroComp(om.ExplicitComponent):
         self.add_output("moment_e", shape=(n, e), units="m**2")
         self.add_output("bending_e", shape=(n, e), units="m**2")
 
-    def setup_partials(self) -> None:
-        n, n_s, _ = self.options["work"].shape
-        e = self.options["n_modes"]
-        columns = (np.arange(n_s)[:, None] * e + np.arange(e)[None, :]).ravel()  # the spline rows of Φ
-        for name, per_mode in (("q_ee", e), ("q_er", 4), ("lift_e", 1), ("moment_e", 1), ("bending_e", 1)):
-            size = n * e * per_mode
-            rows = np.repeat(np.arange(size), len(columns))
-            cols = np.tile(columns, size)
-            self.declare_partials(name, "mode_shapes", rows=rows, cols=cols)
-
     def compute(self, inputs, outputs) -> None:
         n_s = self.options["work"].shape[1]
         phi = inputs["mode_shapes"][:n_s]
-        outputs["q_ee"] = np.einsum("si,pst,tj->pij", phi, self.options["work"], phi)
+        outputs["q_ee"] = phi.T @ (self.options["work"] @ phi)
         columns = np.einsum("si,psc->pic", phi, self.options["forces"])
         outputs["q_er"] = columns[:, :, :4]
         for c, name in ((4, "lift_e"), (5, "moment_e"), (6, "bending_e")):
             outputs[name] = columns[:, :, c]
 
-    def compute_partials(self, inputs, partials) -> None:
+    def compute_jacvec_product(self, inputs, d_inputs, d_outputs, mode) -> None:
+        """Matrix-free: the Jacobian of q_ee by Φ has (n_points n_modes²) × (n_s n_modes) entries, nearly
+        all nonzero (10⁸ here), while its products are a few matrix products:
+        forward dq_ee = dΦᵀ W Φ + Φᵀ W dΦ, d[q_er, …] = dΦᵀ F; reverse dΦ += Σ_p (W_p Φ dq_pᵀ + W_pᵀ Φ dq_p)
+        + Σ_p F_p dcol_pᵀ (only the first n_s rows of mode_shapes enter)."""
+        if "mode_shapes" not in d_inputs:
+            return
         work, forces = self.options["work"], self.options["forces"]
-        n, n_s, _ = work.shape
-        e = self.options["n_modes"]
+        n_s = work.shape[1]
         phi = inputs["mode_shapes"][:n_s]
-        partials["q_ee", "mode_shapes"] = quadratic_form_jacobian(work, phi).ravel()
-        # d(Φᵀ F)[p, i, c] / dΦ[s, m] = δ_im F_p[s, c]
-        for name, cols in (("q_er", slice(0, 4)), ("lift_e", slice(4, 5)), ("moment_e", slice(5, 6)),
-                           ("bending_e", slice(6, 7))):
-            f = forces[:, :, cols]  # (n, n_s, k)
-            k = f.shape[2]
-            block = np.zeros((n, e, k, n_s, e))
-            for m in range(e):
-                block[:, m, :, :, m] = np.swapaxes(f, 1, 2)
-            partials[name, "mode_shapes"] = block.ravel()
+        names = (("q_er", slice(0, 4)), ("lift_e", slice(4, 5)), ("moment_e", slice(5, 6)), ("bending_e", slice(6, 7)))
+        if mode == "fwd":
+            d_phi = d_inputs["mode_shapes"][:n_s]
+            if "q_ee" in d_outputs:
+                d_outputs["q_ee"] += d_phi.T @ (work @ phi) + phi.T @ (work @ d_phi)
+            for name, cols in names:
+                if name in d_outputs:
+                    value = np.einsum("si,psc->pic", d_phi, forces[:, :, cols])
+                    d_outputs[name] += value if name == "q_er" else value[:, :, 0]
+            return
+        d_phi = d_inputs["mode_shapes"]
+        if "q_ee" in d_outputs:
+            seed = d_outputs["q_ee"]
+            work_phi = work @ phi  # (n, n_s, e)
+            work_t_phi = np.swapaxes(work, 1, 2) @ phi
+            d_phi[:n_s] += (work_phi @ np.swapaxes(seed, 1, 2)).sum(axis=0) + (work_t_phi @ seed).sum(axis=0)
+        for name, cols in names:
+            if name in d_outputs:
+                seed = d_outputs[name] if name == "q_er" else d_outputs[name][:, :, None]
+                d_phi[:n_s] += np.einsum("psc,pic->si", forces[:, :, cols], seed)

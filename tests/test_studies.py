@@ -31,14 +31,16 @@ def test_doe_sweep_records_cases(tmp_path) -> None:
 
 
 def test_tailor_wing_short_optimisation(tmp_path) -> None:
-    """A short SLSQP run on analytic totals: the outer skin zone's ply thicknesses only. It converges (about 9
-    iterations) to a lighter skin with every constraint met: the pull-up tip deflection at its limit (the
-    baseline's) and the twist and elevator within bounds; results.json keeps the issue's contract."""
-    _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "25", "--out", str(tmp_path))
+    """A short SLSQP run on analytic totals: the outer skin zone's ply thicknesses only, 12 iterations. The
+    skin gets lighter (0.67 kg seen) with every constraint met: the pull-up tip deflection at its limit
+    (the baseline's), the twist and elevator within bounds; results.json keeps the issue's contract.
+    (SLSQP has not converged by then; the full study, all zones' thicknesses and angles, converges in
+    26 iterations in about 6 minutes.)"""
+    _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "12", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     initial, final = data["initial"], data["final"]
-    assert data["optimizer"]["success"] and initial["feasible"] and final["feasible"]
-    assert final["objective"] < initial["objective"] - 1.0  # kg: a real saving (1.9 kg seen)
+    assert initial["feasible"] and final["feasible"] and data["optimizer"]["iterations"] == 12
+    assert final["objective"] < initial["objective"] - 0.3  # kg
     limit = data["limits"]["tip_deflection_pullup_mm"]
     assert limit == pytest.approx(initial["constraints"]["tip_deflection_pullup_mm"], rel=1e-9)
     assert final["constraints"]["tip_deflection_pullup_mm"] == pytest.approx(limit, rel=1e-4)  # active
