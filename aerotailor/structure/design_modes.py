@@ -88,7 +88,9 @@ class ZonedModes:
                            thickness_ratio=np.ones_like(zone_shells.thickness_ratio))
         m0 = m0 + mass_matrix(_only_shells(model, nsm_only))
         self.k0, self.m0 = (t.T @ k0 @ t).tocsr(), (t.T @ m0 @ t).tocsr()
-        self.k_basis: list[list[sp.csr_matrix]] = []
+        # per zone the basis matrices of its 21 parameters stacked, (21 n × n), so that dK_p φ for all p is
+        # one product; and the zone's mass per unit mass per area
+        self.k_basis: list[sp.csr_matrix] = []
         self.m_basis: list[sp.csr_matrix] = []
         for z in range(n_zones):
             part = _select(shells, zones == z)
@@ -101,7 +103,7 @@ class ZonedModes:
                                thickness_ratio=np.ones_like(part.thickness_ratio))
                 k = stiffness_matrix(_only_shells(model, unit), incompatible_modes=False)
                 row.append((t.T @ k @ t).tocsr())
-            self.k_basis.append(row)
+            self.k_basis.append(sp.vstack(row, format="csr"))
             unit = replace(part, abd=np.zeros_like(part.abd), shear=np.zeros_like(part.shear),
                            mass_per_area=np.ones_like(part.mass_per_area), nsm=np.zeros_like(part.nsm),
                            thickness_ratio=np.ones_like(part.thickness_ratio))
@@ -117,9 +119,9 @@ class ZonedModes:
     def matrices(self, params: np.ndarray, mass: np.ndarray) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         k = self.k0.copy()
         m = self.m0.copy()
-        for z in range(self.n_zones):
-            for p, basis in enumerate(self.k_basis[z]):
-                k = k + params[z, p] * basis
+        identity = sp.identity(k.shape[0], format="csr")
+        for z in range(self.n_zones):  # Σ_p c_p K_zp = (c_zᵀ ⊗ I) [K_z1; …; K_z21]
+            k = k + sp.kron(sp.csr_matrix(params[z][None, :]), identity, format="csr") @ self.k_basis[z]
             m = m + mass[z] * self.m_basis[z]
         return k, m
 
@@ -153,16 +155,18 @@ class ZonedModes:
         for mode in range(n_modes):
             lam, phi = values[mode], vectors[:, mode]
             # columns: the n_k stiffness parameters (dM = 0), then the zone masses (dK = 0)
-            dk_phi = np.column_stack([self.k_basis[z][p] @ phi for z in range(nz) for p in range(n_par)])
+            dk_phi = [(self.k_basis[z] @ phi).reshape(n_par, -1).T for z in range(nz)]
             dm_phi = np.column_stack([self.m_basis[z] @ phi for z in range(nz)])
-            rhs_base = np.hstack([dk_phi, -lam * dm_phi])  # (dK − λ dM) φ
+            rhs_base = np.hstack([*dk_phi, -lam * dm_phi])  # (dK − λ dM) φ
             dlam = phi @ rhs_base
-            rhs = -(rhs_base - np.outer(m @ phi, dlam))
+            m_phi = m @ phi
+            rhs = np.outer(m_phi, dlam)
+            rhs -= rhs_base
             rhs[biggest[mode]] = 0.0  # v there is zero: K − λM without that DOF is nonsingular
             v = pencil.factor(lam, biggest[mode:mode + 1], f"Nelson's system of mode {mode + 1}")(rhs)
-            c = -(phi @ (m @ v))
+            c = -(m_phi @ v)  # φᵀ M v, M symmetric
             c[n_k:] -= 0.5 * (phi @ dm_phi)
-            dphi = self.output_rows @ (v + np.outer(phi, c))
+            dphi = self.output_rows @ v + np.outer(self.output_rows @ phi, c)
             d_omega[mode, :, :n_par] = dlam[:n_k].reshape(nz, n_par)
             d_omega[mode, :, n_par] = dlam[n_k:]
             d_shape[:, mode, :, :n_par] = dphi[:, :n_k].reshape(-1, nz, n_par)
