@@ -160,7 +160,7 @@ class ZonedModes:
             rhs_base = np.hstack([*dk_phi, -lam * dm_phi])  # (dK − λ dM) φ
             dlam = phi @ rhs_base
             m_phi = m @ phi
-            rhs = np.outer(m_phi, dlam)
+            rhs = np.outer(m_phi, dlam, out=np.empty((len(phi), len(dlam)), order="F"))  # PARDISO's layout
             rhs -= rhs_base
             rhs[biggest[mode]] = 0.0  # v there is zero: K − λM without that DOF is nonsingular
             v = pencil.factor(lam, biggest[mode:mode + 1], f"Nelson's system of mode {mode + 1}")(rhs)

@@ -87,7 +87,8 @@ class PencilFactor:
         rows = np.repeat(np.arange(n), np.diff(self.pattern.indptr))
         keys = rows * n + self.pattern.indices
         self._k, self._m = (self._on_pattern(x, keys, n) for x in (k_upper, m_upper))
-        self._rows = rows
+        if not np.array_equal(self.pattern.indices[self.pattern.indptr[:-1]], np.arange(n)):
+            raise EigenError("K − λM: a diagonal entry is missing (a DOF without stiffness or mass)")
         self._solver = None
         if pypardiso is not None:
             self._solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite
@@ -102,26 +103,29 @@ class PencilFactor:
         values[np.searchsorted(keys, upper.row.astype(np.int64) * n + upper.col)] = upper.data
         return values
 
-    def _call(self, phase: int, rhs: np.ndarray) -> np.ndarray:
+    def _call(self, phase: int, rhs: np.ndarray, source: str = "K − λM") -> np.ndarray:
         self._solver.set_phase(phase)
         try:
             return self._solver._call_pardiso(self.pattern, rhs)
         except PyPardisoError as exc:
-            raise EigenError(f"PARDISO phase {phase} failed on K − λM ({exc})") from None
+            step = {11: "analysis", 22: "factorisation", 33: "solve"}[phase]
+            raise EigenError(f"{source}: PARDISO {step} failed ({exc})") from None
 
     def factor(self, shift: float, pinned: np.ndarray, source: str) -> Solver:
         """A solver X ↦ A⁻¹ X for A = K − shift·M with the ``pinned`` DOFs' rows and columns replaced by
         the identity (their solution is the right-hand side's entry there, zero in Nelson's method)."""
         data = self._k - shift * self._m
-        hit = np.isin(self._rows, pinned) | np.isin(self.pattern.indices, pinned)
-        data[hit] = 0.0
-        data[hit & (self._rows == self.pattern.indices)] = 1.0
+        for dof in np.atleast_1d(pinned):
+            row = slice(self.pattern.indptr[dof], self.pattern.indptr[dof + 1])
+            data[row] = 0.0
+            data[self.pattern.indices == dof] = 0.0  # the column, in the rows above
+            data[row.start] = 1.0  # the diagonal comes first in its row (sorted upper triangle)
         if self._solver is None:
             upper = sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
             return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift, definite=False)
         self.pattern.data = data
-        self._call(22, np.zeros((self.pattern.shape[0], 1)))
-        return lambda rhs: self._call(33, np.asfortranarray(rhs))
+        self._call(22, np.zeros((self.pattern.shape[0], 1)), source)
+        return lambda rhs: self._call(33, np.asfortranarray(rhs), source)
 
 
 def mass_operator(mass: sp.spmatrix) -> Callable[[np.ndarray], np.ndarray]:
