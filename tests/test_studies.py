@@ -35,7 +35,7 @@ def test_tailor_wing_short_optimisation(tmp_path) -> None:
     skin gets lighter (0.67 kg seen) with every constraint met: the pull-up tip deflection at its limit
     (the baseline's), the twist and elevator within bounds; results.json keeps the issue's contract.
     (SLSQP has not converged by then; the full study, all zones' thicknesses and angles, converges in
-    26 iterations in about 6 minutes.)"""
+    26 iterations in about 2 minutes.)"""
     _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "12", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     initial, final = data["initial"], data["final"]
