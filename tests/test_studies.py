@@ -50,6 +50,22 @@ def test_tailor_wing_short_optimisation(tmp_path) -> None:
         assert (tmp_path / data["files"][name]).stat().st_size > 1000
 
 
+def test_tailor_wing_converges(tmp_path) -> None:
+    """The study as shipped (all three zones' ply thicknesses and angles, SLSQP on analytic totals) converges
+    (26 iterations seen, about 2 minutes) to a much lighter wing skin (26.8 → 10.7 kg seen) with every
+    constraint met; the twist at 86 % span in the pull-up ends on its bound (active)."""
+    _run("tailor_wing.py", "--out", str(tmp_path))
+    data = json.loads((tmp_path / "results.json").read_text())
+    initial, final, limits = data["initial"], data["final"], data["limits"]
+    assert data["optimizer"]["success"] and initial["feasible"] and final["feasible"]
+    assert final["objective"] < 0.6 * initial["objective"]
+    assert final["constraints"]["tip_deflection_pullup_mm"] <= limits["tip_deflection_pullup_mm"] + 0.01
+    twist = np.array(final["constraints"]["twist86_deg"])
+    assert np.all(np.abs(twist) <= limits["twist86_deg"] + 1e-3)
+    assert np.abs(twist).max() == pytest.approx(limits["twist86_deg"], abs=1e-3)
+    assert np.all(np.abs(final["constraints"]["elevator_deg"]) <= limits["elevator_deg"] + 1e-3)
+
+
 def test_n2_writes_html(tmp_path) -> None:
     """The N2 page of the tailoring model: OpenMDAO's viewer with the model's data embedded (compressed)."""
     _run("n2.py", "--out", str(tmp_path))
