@@ -74,12 +74,19 @@ class GliderTrimModel:
         arm = points - self.cg
         lift = lattice.normal[:, 2] @ loads
         moment = (arm[:, 2] * lattice.normal[:, 0] - arm[:, 0] * lattice.normal[:, 2]) @ loads  # (r × F)_y
-        outboard = np.where((self.groups != "htail") & (self.groups != "fin") & (points[:, 1] > self.root_y),
-                            (points[:, 1] - self.root_y) * lattice.normal[:, 2], 0.0)
-        bending = outboard @ loads
+        bending = root_bending_arms(lattice, self.groups, self.root_y) @ loads
         aero = ModalAero(generalized[:, :n_e], generalized[:, n_e:], lift[:n_e], lift[n_e:], moment[:n_e],
                          moment[n_e:])
         return aero, bending[:n_e], bending[n_e:]
+
+
+def root_bending_arms(lattice, groups: np.ndarray, root_y: float) -> np.ndarray:
+    """Per box, the root bending moment of a unit normal force (N m per N): the arm (y − y_root) times the
+    normal's z component for the right wing's boxes outboard of the root, zero elsewhere (tails, left
+    wing)."""
+    points = force_points(lattice)
+    wing = (groups != "htail") & (groups != "fin") & (points[:, 1] > root_y)
+    return np.where(wing, (points[:, 1] - root_y) * lattice.normal[:, 2], 0.0)
 
 
 def _symmetry(points, shapes: np.ndarray) -> np.ndarray:

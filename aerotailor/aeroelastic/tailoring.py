@@ -23,7 +23,7 @@ from aerotailor.aero.glider_lattice import glider_lattice
 from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
 from aerotailor.aero.glider_spline import glider_splines
 from aerotailor.aero.vlm import aic
-from aerotailor.aeroelastic.glider_trim import DENSITY, SPEED_OF_SOUND, output_grids, output_rows
+from aerotailor.aeroelastic.glider_trim import DENSITY, SPEED_OF_SOUND, output_grids, output_rows, root_bending_arms
 from aerotailor.errors import InputError
 from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.materials import Stacking
@@ -104,8 +104,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     properties = mass_properties(model.points, mass)
     points_xyz = force_points(lattice)
     works, forces, lift_r, moment_r, bending_r = [], [], [], [], []
-    wing = (groups != "htail") & (groups != "fin") & (points_xyz[:, 1] > root_y)
-    bending_weights = lattice.area * np.where(wing, (points_xyz[:, 1] - root_y) * lattice.normal[:, 2], 0.0)
+    bending_weights = lattice.area * root_bending_arms(lattice, groups, root_y)
     for point in points:
         speed = point.speed_kmh / 3.6
         ajj = aic(lattice, speed / SPEED_OF_SOUND)
