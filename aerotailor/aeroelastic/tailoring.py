@@ -27,6 +27,7 @@ from aerotailor.aeroelastic.glider_trim import DENSITY, SPEED_OF_SOUND, output_g
 from aerotailor.errors import InputError
 from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.materials import Stacking
+from aerotailor.nastran.glider_deck import shell_areas
 from aerotailor.nastran.laminate_cards import laminate_from_pcomp
 from aerotailor.nastran.structure_reader import load_bdf
 from aerotailor.structure.assembly import mass_matrix
@@ -151,12 +152,9 @@ def _deformation_rows(glider, mass) -> tuple[np.ndarray, np.ndarray, float, floa
 
 def _zone_areas(model, design: np.ndarray, n_zones: int, root_y: float) -> tuple[np.ndarray, ...]:
     """Shell area, area-centroid x and the area moment about the wing root of the right wing's part
-    (Σ area (y − y_root) over shells outboard of the root) of each design zone (quads as two triangles)."""
-    xyz = model.points.xyz[model.shells.nodes]
-    first = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
-    second = 0.5 * np.linalg.norm(np.cross(xyz[:, 2] - xyz[:, 0], xyz[:, 3] - xyz[:, 0]), axis=1)
-    second[model.shells.is_tria] = 0.0
-    area = first + second
+    (Σ area (y − y_root) over shells outboard of the root) of each design zone."""
+    xyz = model.points.xyz[model.shells.nodes]  # triangles repeat their third node
+    area = shell_areas(xyz)
     centre = xyz.mean(axis=1)
     zone_area = np.array([area[design == z].sum() for z in range(n_zones)])
     zone_x = np.array([(area * centre[:, 0])[design == z].sum() for z in range(n_zones)]) / zone_area

@@ -28,10 +28,9 @@ def component_of_zone(zone: str) -> str:
     return "wing" if zone == "control_skin" else "fuselage"
 
 
-def shell_areas(xyz: np.ndarray, nodes: np.ndarray) -> np.ndarray:
-    """Areas of quads (triangles repeat their third node): ½ |d13 × d24|."""
-    p = xyz[nodes - 1]
-    return 0.5 * np.linalg.norm(np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]), axis=1)
+def shell_areas(corners: np.ndarray) -> np.ndarray:
+    """Areas of quads from their corners (ne, 4, 3), triangles repeating their third corner: ½ |d13 × d24|."""
+    return 0.5 * np.linalg.norm(np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1]), axis=1)
 
 
 def laminate_mass_per_area(config: dict, laminate: str) -> float:
@@ -45,7 +44,7 @@ def calibrate_nsm(glider: GliderMesh, config: dict) -> tuple[dict[str, float], d
     mesh = glider.mesh
     xyz = mesh.positions()
     nodes, _, zones, zone_index, _, _ = mesh.shell_arrays()
-    area = shell_areas(xyz, nodes)
+    area = shell_areas(xyz[nodes - 1])  # mesh grid ids are 1-based
     structural, areas = {}, {}
     for z, zone in enumerate(zones):
         component = component_of_zone(zone)
