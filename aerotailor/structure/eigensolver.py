@@ -43,20 +43,18 @@ class EigenError(InputError):
 Solver = Callable[[np.ndarray], np.ndarray]
 
 
-def factorize(matrix: sp.spmatrix, source: str, sigma: float, definite: bool = True) -> Solver:
-    """A solver X ↦ A⁻¹ X (X of shape n × p) for the symmetric A = K − σM, positive definite unless
-    ``definite`` is False (then PARDISO's symmetric indefinite factorisation, Bunch-Kaufman pivoting)."""
+def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
+    """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
     if pypardiso is not None:
         upper = sp.triu(matrix, format="csr")
         upper.sort_indices()
-        solver = pypardiso.PyPardisoSolver(mtype=2 if definite else -2)  # real symmetric (indefinite: −2)
+        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite
         solver.set_iparm(1, 1)  # user iparm; iparm(2) = 3: parallel nested-dissection ordering
         solver.set_iparm(2, 3)
         try:
             solver.factorize(upper)
         except PyPardisoError as exc:
-            kind = "positive definite" if definite else "nonsingular"
-            raise EigenError(f"{source}: K − σM is not {kind} at σ = {sigma:.4g} ({exc}): a mechanism "
+            raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "
                              "without mass, or negative stiffness or mass") from None
 
         def solve(rhs: np.ndarray) -> np.ndarray:
@@ -122,7 +120,7 @@ class PencilFactor:
             data[row.start] = 1.0  # the diagonal comes first in its row (sorted upper triangle)
         if self._solver is None:
             upper = sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
-            return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift, definite=False)
+            return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift)  # SuperLU: any sign
         self.pattern.data = data
         self._call(22, np.zeros((self.pattern.shape[0], 1)), source)
         return lambda rhs: self._call(33, np.asfortranarray(rhs), source)
