@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import openmdao.api as om
 from tailoring_setup import build_problem
+
+from aerotailor.post.files import write_json
 
 
 def main() -> None:
@@ -21,7 +22,7 @@ def main() -> None:
     html = args.out / "n2.html"
     om.n2(problem, outfile=str(html), show_browser=False, display_in_notebook=False,
           title="G18 tailoring model (aerotailor)")
-    (args.out / "results.json").write_text(json.dumps({"n2_html": str(html)}, indent=1))
+    write_json(args.out / "results.json", {"n2_html": str(html)})
     print(f"wrote {html}")
 
 
