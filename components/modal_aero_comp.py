@@ -5,6 +5,9 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
+# the outputs from the force columns F_p: their columns (α, q̂, δ, shape; lift; moment; root bending)
+COLUMNS = (("q_er", slice(0, 4)), ("lift_e", slice(4, 5)), ("moment_e", slice(5, 6)), ("bending_e", slice(6, 7)))
+
 
 class ModalAeroComp(om.ExplicitComponent):
     """Per flight point p, from the constant work matrices W_p (n_s, n_s) and force columns F_p (n_s, 7)
@@ -34,9 +37,8 @@ class ModalAeroComp(om.ExplicitComponent):
         phi = inputs["mode_shapes"][:n_s]
         outputs["q_ee"] = phi.T @ (self.options["work"] @ phi)
         columns = np.einsum("si,psc->pic", phi, self.options["forces"])
-        outputs["q_er"] = columns[:, :, :4]
-        for c, name in ((4, "lift_e"), (5, "moment_e"), (6, "bending_e")):
-            outputs[name] = columns[:, :, c]
+        for name, cols in COLUMNS:
+            outputs[name] = columns[:, :, cols].reshape(outputs[name].shape)
 
     def compute_jacvec_product(self, inputs, d_inputs, d_outputs, mode) -> None:
         """Matrix-free: the Jacobian of q_ee by Φ has (n_points n_modes²) × (n_s n_modes) entries, nearly
@@ -48,15 +50,14 @@ class ModalAeroComp(om.ExplicitComponent):
         work, forces = self.options["work"], self.options["forces"]
         n_s = work.shape[1]
         phi = inputs["mode_shapes"][:n_s]
-        names = (("q_er", slice(0, 4)), ("lift_e", slice(4, 5)), ("moment_e", slice(5, 6)), ("bending_e", slice(6, 7)))
         if mode == "fwd":
             d_phi = d_inputs["mode_shapes"][:n_s]
             if "q_ee" in d_outputs:
                 d_outputs["q_ee"] += d_phi.T @ (work @ phi) + phi.T @ (work @ d_phi)
-            for name, cols in names:
+            for name, cols in COLUMNS:
                 if name in d_outputs:
                     value = np.einsum("si,psc->pic", d_phi, forces[:, :, cols])
-                    d_outputs[name] += value if name == "q_er" else value[:, :, 0]
+                    d_outputs[name] += value.reshape(d_outputs[name].shape)
             return
         d_phi = d_inputs["mode_shapes"]
         if "q_ee" in d_outputs:
@@ -64,7 +65,7 @@ class ModalAeroComp(om.ExplicitComponent):
             work_phi = work @ phi  # (n, n_s, e)
             work_t_phi = np.swapaxes(work, 1, 2) @ phi
             d_phi[:n_s] += (work_phi @ np.swapaxes(seed, 1, 2)).sum(axis=0) + (work_t_phi @ seed).sum(axis=0)
-        for name, cols in names:
+        for name, cols in COLUMNS:
             if name in d_outputs:
-                seed = d_outputs[name] if name == "q_er" else d_outputs[name][:, :, None]
+                seed = d_outputs[name].reshape(*d_outputs[name].shape[:2], -1)
                 d_phi[:n_s] += np.einsum("psc,pic->si", forces[:, :, cols], seed)
