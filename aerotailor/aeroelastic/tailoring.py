@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg as la
 
 from aerotailor.aero.derivatives import normalwash_alpha, normalwash_pitch_rate
 from aerotailor.aero.gaf import force_points
@@ -105,25 +106,24 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     properties = mass_properties(model.points, mass)
     points_xyz = force_points(lattice)
     works, forces, lift_r, moment_r, bending_r = [], [], [], [], []
-    bending_weights = lattice.area * root_bending_arms(lattice, groups, root_y)
+    # box weights of lift, pitching moment about the origin and right-wing root bending (per unit Δc_p q∞)
+    weights = np.column_stack([lattice.area * lattice.normal[:, 2],
+                               lattice.area * (points_xyz[:, 2] * lattice.normal[:, 0]
+                                               - points_xyz[:, 0] * lattice.normal[:, 2]),
+                               lattice.area * root_bending_arms(lattice, groups, root_y)])
     for point in points:
         speed = point.speed_kmh / 3.6
-        ajj = aic(lattice, speed / SPEED_OF_SOUND)
+        factor = la.lu_factor(aic(lattice, speed / SPEED_OF_SOUND))  # A_jj once per Mach number
         inputs = np.column_stack([normalwash_alpha(lattice), normalwash_pitch_rate(lattice, properties.cg, chord),
                                   control_rotation(lattice, groups, "elevator"),
                                   camber_and_twist(glider.config, lattice)])
-        pressures = np.linalg.solve(ajj, inputs)
-        works.append(g_s.T @ (lattice.area[:, None] * np.linalg.solve(ajj, d_s)))
-        lift_weights = lattice.area * lattice.normal[:, 2]
-        moment_weights = lattice.area * (points_xyz[:, 2] * lattice.normal[:, 0]
-                                         - points_xyz[:, 0] * lattice.normal[:, 2])
-        r_lift = d_s.T @ np.linalg.solve(ajj.T, lift_weights)
-        r_moment = d_s.T @ np.linalg.solve(ajj.T, moment_weights)
-        r_bending = d_s.T @ np.linalg.solve(ajj.T, bending_weights)
-        forces.append(np.column_stack([g_s.T @ (lattice.area[:, None] * pressures), r_lift, r_moment, r_bending]))
-        lift_r.append(lift_weights @ pressures)
-        moment_r.append(moment_weights @ pressures)
-        bending_r.append(bending_weights @ pressures)
+        pressures = la.lu_solve(factor, inputs)
+        works.append(g_s.T @ (lattice.area[:, None] * la.lu_solve(factor, d_s)))
+        r = d_s.T @ la.lu_solve(factor, weights, trans=1)  # r = D_sᵀ A_jj⁻ᵀ w: lift, moment, bending
+        forces.append(np.column_stack([g_s.T @ (lattice.area[:, None] * pressures), r]))
+        lift_r.append(weights[:, 0] @ pressures)
+        moment_r.append(weights[:, 1] @ pressures)
+        bending_r.append(weights[:, 2] @ pressures)
     area, x_centroid, zone_moment = _zone_areas(model, design, len(zones), root_y)
     mass0 = np.array([float(st.properties(lam.thicknesses[None], lam.angles_deg[None]).mass_per_area[0])
                       for st, lam in zip(stackings, laminates, strict=True)])  # the laminate alone (no NSM)
