@@ -151,7 +151,8 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
         aft_f = np.linspace(f_rear, 1.0, n_aft + 1)
         aft_up = surface.section_points(s, aft_f, 1.0)
         aft_lo = surface.section_points(s, aft_f, -1.0)
-        neighbours = {owner[k] for k in (j - 1, j) if 0 <= k < len(owner)}
+        # the parts on either side of the station, in span order (a set's order would follow string hashing)
+        neighbours = dict.fromkeys(owner[k] for k in (j - 1, j) if 0 <= k < len(owner))
         for who in neighbours:
             if who == "main":
                 te = mesh.add_grids(aft_up[-1:])
@@ -211,7 +212,7 @@ def mesh_lifting_surface(mesh: MeshBuilder, surface: LiftingSurface, counts: dic
         columns = np.array(columns)
         _rib_cells(mesh, columns, zone_of(s, "rib"), component)
         result.ribs[int(j)] = columns
-        for who in {owner[k] for k in (j - 1, j) if 0 <= k < len(owner)}:
+        for who in dict.fromkeys(owner[k] for k in (j - 1, j) if 0 <= k < len(owner)):
             u, lw, w = aft[(j, who)]
             aft_columns = [w] + [_column(mesh, lw[i], u[i], rows) for i in range(1, len(u) - 1)]
             aft_columns.append(np.full(rows + 1, u[-1]))
