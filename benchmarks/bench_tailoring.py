@@ -20,12 +20,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "studies"))
 from tailoring_setup import build_problem  # noqa: E402
 
 OUTPUTS = ["g.trim.alpha", "g.trim.elevator", "g.deformation.tip_deflection", "g.deformation.twist86",
+           "g.bending.root_bending",
            "g.mass.structural_mass"]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--modes", type=int, default=24)
+    parser.add_argument("--modes", type=int, default=12, help="symmetric elastic modes")
     parser.add_argument("--mode", choices=("rev", "fwd"), default="rev", help="OpenMDAO derivative mode")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:

@@ -31,6 +31,7 @@ class ModalAeroComp(om.ExplicitComponent):
         self.add_output("lift_e", shape=(n, e), units="m")
         self.add_output("moment_e", shape=(n, e), units="m**2")
         self.add_output("bending_e", shape=(n, e), units="m**2")
+        self._products: tuple = (None, None, None)
 
     def compute(self, inputs, outputs) -> None:
         n_s = self.options["work"].shape[1]
@@ -62,10 +63,17 @@ class ModalAeroComp(om.ExplicitComponent):
         d_phi = d_inputs["mode_shapes"]
         if "q_ee" in d_outputs:
             seed = d_outputs["q_ee"]
-            work_phi = work @ phi  # (n, n_s, e)
-            work_t_phi = np.swapaxes(work, 1, 2) @ phi
+            work_phi, work_t_phi = self._work_products(phi)
             d_phi[:n_s] += (work_phi @ np.swapaxes(seed, 1, 2)).sum(axis=0) + (work_t_phi @ seed).sum(axis=0)
         for name, cols in COLUMNS:
             if name in d_outputs:
                 seed = d_outputs[name].reshape(*d_outputs[name].shape[:2], -1)
                 d_phi[:n_s] += np.einsum("psc,pic->si", forces[:, :, cols], seed)
+
+    def _work_products(self, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """W_p Φ and W_pᵀ Φ (n_points, n_s, n_modes), once per Φ for all reverse seeds."""
+        key = phi.tobytes()
+        if self._products[0] != key:
+            work = self.options["work"]
+            self._products = (key, work @ phi, np.swapaxes(work, 1, 2) @ phi)
+        return self._products[1], self._products[2]

@@ -1,8 +1,8 @@
 """The tailoring problem the studies share: the coarse G18, its three wing-skin zones as design zones, and
-the flight points of DESIGN §4 (level flight at 150 and 280 km/h, an n_z = 4 pull-up at 280 km/h), on 24
-elastic modes of either symmetry: with 12 the pull-up's tip deflection and root bending are 6 % and 3 % short
-of their converged values, with 24 they are within 0.1 % of 36 modes' (about 12 symmetric modes, as the
-trim sweep's mode-convergence table shows too)."""
+the flight points of DESIGN §4 (level flight at 150 and 280 km/h, an n_z = 4 pull-up at 280 km/h), on the
+first 12 symmetric elastic modes (those of the first 24 of either symmetry): with 6 the pull-up's tip
+deflection and root bending are 6 % and 3 % short of their converged values, with 12 within 0.1 % of 18's
+(as the trim sweep's mode-convergence table shows too)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from aerotailor.components.tailoring_group import TailoringGroup
 POINTS = [FlightPoint(150.0, 1.0), FlightPoint(280.0, 1.0), FlightPoint(280.0, 4.0)]
 
 
-def build_problem(out: Path, mesh: str = "coarse", n_modes: int = 24, driver=None) -> tuple[om.Problem, object]:
+def build_problem(out: Path, mesh: str = "coarse", n_modes: int = 12, driver=None) -> tuple[om.Problem, object]:
     data = build_tailoring_data(None, mesh, out / "structure", POINTS, n_modes=n_modes)
     problem = om.Problem(reports=False)
     problem.model.add_subsystem("g", TailoringGroup(data=data))

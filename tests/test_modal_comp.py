@@ -125,3 +125,21 @@ def test_free_free_design_derivatives_skip_the_rigid_modes(tmp_path, t300_5208: 
         richardson = (4 * central[1] - central[0]) / 3
         analytic = result.derivatives[f"domega2_d{name}"][(slice(None), *index)]
         assert np.abs(analytic - richardson).max() <= 1e-5 * np.abs(analytic).max(), (name, index)
+
+
+def test_superlu_fallback_gives_the_same_derivatives(cantilever_plate, monkeypatch) -> None:
+    """Without PARDISO (no MKL on the platform) Nelson's systems go to SuperLU: the same derivatives."""
+    from aerotailor.structure import design_modes, eigensolver
+
+    if eigensolver.pypardiso is None:
+        pytest.skip("PARDISO is not installed: every run is the fallback")
+    structure, zones, tip, lam = cantilever_plate
+    inputs = (np.broadcast_to(lam.A, (2, 3, 3)), np.broadcast_to(lam.B, (2, 3, 3)), np.broadcast_to(lam.D, (2, 3, 3)),
+              np.broadcast_to(lam.transverse_shear, (2, 2, 2)), np.full(2, lam.mass_per_area))
+    pardiso = ZonedModes(structure, zones, 2, tip, n_modes=3).solve(*inputs).derivatives
+    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    zoned = design_modes.ZonedModes(structure, zones, 2, tip, n_modes=3)
+    superlu = zoned.solve(*inputs).derivatives
+    assert zoned._pencil._solver is None
+    for name, value in pardiso.items():
+        np.testing.assert_allclose(superlu[name], value, rtol=1e-7, atol=1e-9 * np.abs(value).max(), err_msg=name)

@@ -35,7 +35,7 @@ def test_tailor_wing_short_optimisation(tmp_path) -> None:
     skin gets lighter (0.67 kg seen) with every constraint met: the pull-up tip deflection at its limit
     (the baseline's), the twist and elevator within bounds; results.json keeps the issue's contract.
     (SLSQP has not converged by then; the full study, all zones' thicknesses and angles, converges in
-    26 iterations in about 2 minutes.)"""
+    24 iterations in about half a minute.)"""
     _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "12", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     initial, final = data["initial"], data["final"]
@@ -52,7 +52,7 @@ def test_tailor_wing_short_optimisation(tmp_path) -> None:
 
 def test_tailor_wing_converges(tmp_path) -> None:
     """The study as shipped (all three zones' ply thicknesses and angles, SLSQP on analytic totals) converges
-    (26 iterations seen, about 2 minutes) to a much lighter wing skin (26.8 → 10.7 kg seen) with every
+    (24 iterations seen, about half a minute) to a much lighter wing skin (26.8 → 10.7 kg seen) with every
     constraint met; the twist at 86 % span in the pull-up ends on its bound (active)."""
     _run("tailor_wing.py", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())

@@ -18,7 +18,7 @@ def problem(tmp_path_factory):
     from aerotailor.components.tailoring_group import TailoringGroup
 
     data = build_tailoring_data(None, "coarse", tmp_path_factory.mktemp("tailoring"),
-                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 4.0)], n_modes=24)
+                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 4.0)], n_modes=12)
     p = om.Problem()
     p.model.add_subsystem("g", TailoringGroup(data=data))
     p.setup()
@@ -52,25 +52,26 @@ def test_group_equals_the_core_trim(problem) -> None:
 
 def test_design_modes_match_the_analysis_model(problem, tmp_path) -> None:
     """At the baseline layup the zones' modes (laminates from the plies, the zones' non-structural mass
-    kept) are the glider's own elastic modes (hinges locked): each frequency at or above the glider's, the
-    first twelve within 3 %, as they must be: the design zones' shells go without the incompatible membrane modes (their
-    stiffness is then linear in A, B, D, H), a constraint that can only stiffen (seen: 0.8-2.6 % on the first twelve, up
-    to 3.5 % above; the first wing bending 1.710 against 1.690 Hz)."""
-    from aerotailor.structure.glider_model import build_glider
-    from aerotailor.structure.modes import normal_modes
+    kept, the symmetric motions only) are the glider's own symmetric elastic modes (hinges locked; picked
+    out of all its modes by their mirror images): each frequency at or above the glider's, the first ten
+    within 3 % and all twelve within 5 %, as they must be: the design zones' shells go without the
+    incompatible membrane modes (their stiffness is then linear in A, B, D, H), a constraint that can only
+    stiffen (seen: 0.1-2.6 % on the first ten, 4.8 % on the eleventh; the first wing bending 1.710 against
+    1.690 Hz)."""
+    from aerotailor.aeroelastic.glider_trim import build_trim_model
 
     p, data = problem
-    glider = build_glider(None, "coarse", tmp_path, lock_hinges=True)
-    full = normal_modes(glider.model, 6 + data.zoned.n_modes).frequencies_hz[6:]
+    full = build_trim_model(None, "coarse", tmp_path, n_elastic=data.zoned.n_modes).frequencies_hz
     zoned = np.sqrt(p.get_val("g.modes.omega2")) / (2 * np.pi)
     assert np.all(zoned >= full * (1 - 1e-6)), np.round(zoned / full - 1, 4)  # Courant-Fischer, mode by mode
-    assert np.all(zoned[:12] <= 1.03 * full[:12]), np.round(zoned / full - 1, 4)
+    assert np.all(zoned[:10] <= 1.03 * full[:10]) and np.all(zoned <= 1.05 * full), np.round(zoned / full - 1, 4)
 
 
 def test_root_bending_equals_the_glider_sweep(problem, tmp_path) -> None:
     """The group's root bending moment (the right wing's lift outboard of the root through the transposed
     AIC, less the wing's inertia) against the core trim sweep, which takes the loads of the trimmed state
-    box by box in its own basis (20 symmetric elastic modes, not the group's 24 of either symmetry): within
+    box by box in its own basis (20 symmetric elastic modes of the whole glider, not the group's 12 of
+    its symmetric half): within
     1 %, and upward in the pull-up about n_z times the level-flight value (inertia relief aside)."""
     from aerotailor.aeroelastic.glider_sweep import sweep
     from aerotailor.aeroelastic.glider_trim import build_trim_model

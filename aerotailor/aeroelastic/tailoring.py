@@ -73,7 +73,7 @@ class TailoringData:
 
 
 def build_tailoring_data(config_path, density: str, out: str | Path, points: list[FlightPoint],
-                         n_modes: int = 16, zones: tuple[str, ...] = DESIGN_ZONES,
+                         n_modes: int = 12, zones: tuple[str, ...] = DESIGN_ZONES,
                          tolerance: float = 1e-10) -> TailoringData:
     """Everything geometric of the tailoring model, once; ``tolerance``: the eigen solver's residual, tight
     so that finite differences of the outputs (and the optimiser's line searches) see smooth functions."""
@@ -99,8 +99,9 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
 
     mass = mass_matrix(model)
     shape_dofs, output_matrix, root_y, wing_mass_moment = _deformation_rows(glider, mass)
-    zoned = ZonedModes(model, design, len(zones), np.concatenate([spline_dofs, shape_dofs]), n_modes, n_skip=6,
-                       tolerance=tolerance)
+    # longitudinal trim of a symmetric glider loads only its symmetric modes: those alone (3 rigid-body modes)
+    zoned = ZonedModes(model, design, len(zones), np.concatenate([spline_dofs, shape_dofs]), n_modes, n_skip=3,
+                       tolerance=tolerance, symmetric=True)
 
     chord = wing_planform(glider.config)["mac_m"]
     properties = mass_properties(model.points, mass)

@@ -26,6 +26,7 @@ from aerotailor.structure.constraints import reduce
 from aerotailor.structure.eigensolver import PencilFactor
 from aerotailor.structure.model import StructuralModel
 from aerotailor.structure.modes import solve_eigen
+from aerotailor.structure.symmetry import symmetric_basis
 
 # the 21 independent entries of a zone: (block, i, j) with block A, B, D (3x3) or H (2x2), i <= j
 PARAMETERS = [(block, i, j) for block in "ABD" for i in range(3) for j in range(i, 3)] + \
@@ -64,10 +65,12 @@ class DesignModes:
 
 
 class ZonedModes:
-    """Normal modes of ``model`` with the shells of ``zones[e] = z >= 0`` designed by zone ``z``."""
+    """Normal modes of ``model`` with the shells of ``zones[e] = z >= 0`` designed by zone ``z``; with
+    ``symmetric`` only those symmetric about the xz plane (:mod:`~aerotailor.structure.symmetry`; the zones
+    must then be mirror-symmetric too), the ``n_skip`` lowest (rigid-body) ones skipped."""
 
     def __init__(self, model: StructuralModel, zones: np.ndarray, n_zones: int, output_dofs: np.ndarray,
-                 n_modes: int, n_skip: int = 0, tolerance: float = 1e-6) -> None:
+                 n_modes: int, n_skip: int = 0, tolerance: float = 1e-6, symmetric: bool = False) -> None:
         if model.aset_dofs is not None:
             raise InputError(f"{model.source}: design sensitivities do not support ASET (Guyan) reduction")
         zones = np.asarray(zones, dtype=np.int64)
@@ -80,6 +83,8 @@ class ZonedModes:
         k_full, m_full = assemble(model, incompatible_modes=False)
         _, _, self.reduction = reduce(model, k_full, m_full)
         t = self.reduction.transform
+        if symmetric:  # the xz-symmetric motions only: u = T P u_s
+            t = (t @ symmetric_basis(model.points, self.reduction, model.source)).tocsr()
         self.output_rows = t[self.output_dofs]
         k0, m0 = assemble(fixed)
         # the design zones' non-structural mass (NSM of their PCOMP/PSHELL) stays: only μ_z is designed
@@ -109,6 +114,7 @@ class ZonedModes:
                            thickness_ratio=np.ones_like(part.thickness_ratio))
             m = mass_matrix(_only_shells(model, unit))
             self.m_basis.append((t.T @ m @ t).tocsr())
+        self._pencil: PencilFactor | None = None  # Nelson's systems, analysed once for every design
 
     @staticmethod
     def parameters(a: np.ndarray, b: np.ndarray, d: np.ndarray, h: np.ndarray) -> np.ndarray:
@@ -142,8 +148,20 @@ class ZonedModes:
             modes.derivatives = self._derivatives(modes.stiffness, modes.mass, modes.omega2, modes.vectors)
         return modes
 
+    def _pencil_factor(self) -> PencilFactor:
+        """One PARDISO analysis for the union of every design's K and M patterns."""
+        if self._pencil is None:
+            n = self.k0.shape[0]
+            block_sum = sp.kron(np.ones((1, len(PARAMETERS))), sp.identity(n), format="csr")
+            k_pattern = abs(self.k0)
+            for basis in self.k_basis:  # Σ_p |K_zp| from the stacked (21 n × n) basis
+                k_pattern = k_pattern + block_sum @ abs(basis)
+            self._pencil = PencilFactor(k_pattern, abs(self.m0) + sum(abs(m) for m in self.m_basis))
+        return self._pencil
+
     def _derivatives(self, k, m, values, vectors) -> dict[str, np.ndarray]:
         nz, n_par, n_modes = self.n_zones, len(PARAMETERS), len(values)
+        n = len(vectors)
         biggest = np.argmax(np.abs(vectors), axis=0)
         gaps = np.diff(values)
         if np.any(gaps <= 1e-8 * np.abs(values[1:])):
@@ -151,21 +169,24 @@ class ZonedModes:
         d_omega = np.zeros((n_modes, nz, n_par + 1))
         d_shape = np.zeros((len(self.output_dofs), n_modes, nz, n_par + 1))
         n_k = nz * n_par
-        pencil = PencilFactor(k, m)
+        pencil = self._pencil_factor()
+        pencil.set_pencil(k, m)
+        # right-hand sides as rows (n_rhs × n, C order), i.e. the column-major n × n_rhs that PARDISO takes:
+        # the n_k stiffness parameters (dM = 0), then the zone masses (dK = 0)
+        rows = np.empty((n_k + nz, n))
         for mode in range(n_modes):
             lam, phi = values[mode], vectors[:, mode]
-            # columns: the n_k stiffness parameters (dM = 0), then the zone masses (dK = 0)
-            dk_phi = [(self.k_basis[z] @ phi).reshape(n_par, -1).T for z in range(nz)]
-            dm_phi = np.column_stack([self.m_basis[z] @ phi for z in range(nz)])
-            rhs_base = np.hstack([*dk_phi, -lam * dm_phi])  # (dK − λ dM) φ
-            dlam = phi @ rhs_base
+            for z in range(nz):  # −(dK − λ dM) φ
+                rows[z * n_par:(z + 1) * n_par] = (self.k_basis[z] @ phi).reshape(n_par, n)
+                rows[n_k + z] = -lam * (self.m_basis[z] @ phi)
+            rows *= -1.0
+            dlam = -(rows @ phi)  # dλ = φᵀ (dK − λ dM) φ
             m_phi = m @ phi
-            rhs = np.outer(m_phi, dlam, out=np.empty((len(phi), len(dlam)), order="F"))  # PARDISO's layout
-            rhs -= rhs_base
-            rhs[biggest[mode]] = 0.0  # v there is zero: K − λM without that DOF is nonsingular
-            v = pencil.factor(lam, biggest[mode:mode + 1], f"Nelson's system of mode {mode + 1}")(rhs)
+            rows += dlam[:, None] * m_phi  # + dλ M φ
+            rows[:, biggest[mode]] = 0.0  # v there is zero: K − λM without that DOF is nonsingular
+            v = pencil.factor(lam, biggest[mode:mode + 1], f"Nelson's system of mode {mode + 1}")(rows.T)
             c = -(m_phi @ v)  # φᵀ M v, M symmetric
-            c[n_k:] -= 0.5 * (phi @ dm_phi)
+            c[n_k:] -= 0.5 * np.array([phi @ (self.m_basis[z] @ phi) for z in range(nz)])
             dphi = self.output_rows @ v + np.outer(self.output_rows @ phi, c)
             d_omega[mode, :, :n_par] = dlam[:n_k].reshape(nz, n_par)
             d_omega[mode, :, n_par] = dlam[n_k:]

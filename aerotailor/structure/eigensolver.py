@@ -70,35 +70,42 @@ def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
 
 
 class PencilFactor:
-    """Factorisations of A = K − λM for a sequence of λ on one sparsity pattern (the union of K's and M's),
-    each with some DOFs pinned (their rows and columns replaced by the identity, so that the pattern stays
-    the same): PARDISO's ordering and symbolic analysis (phase 11, three quarters of a factorisation here)
-    once, then only the numerical factorisation (phase 22) and the solves (33) per λ — pypardiso's public
-    ``factorize`` would analyse every time. SuperLU (a fresh factorisation each time) where PARDISO is
-    absent."""
+    """Factorisations of A = K − λM for a sequence of pencils (K, M) and shifts λ on one sparsity pattern
+    (given once, covering every K and M to come), each with some DOFs pinned (their rows and columns
+    replaced by the identity, so that the pattern stays the same): PARDISO's ordering and symbolic analysis
+    (phase 11, three quarters of a factorisation here) once, then only the numerical factorisation (phase
+    22) and the solves (33) per λ — pypardiso's public ``factorize`` would analyse every time. SuperLU (a
+    fresh factorisation each time) where PARDISO is absent."""
 
-    def __init__(self, stiffness: sp.spmatrix, mass: sp.spmatrix) -> None:
-        k_upper, m_upper = (sp.triu(x, format="csr") for x in (stiffness, mass))
-        self.pattern = (abs(k_upper) + abs(m_upper)).tocsr()
+    def __init__(self, stiffness_pattern: sp.spmatrix, mass_pattern: sp.spmatrix) -> None:
+        self.pattern = (abs(sp.triu(stiffness_pattern, format="csr")) + abs(sp.triu(mass_pattern, format="csr")))
+        self.pattern = self.pattern.tocsr()
         self.pattern.sort_indices()
         n = self.pattern.shape[0]
         rows = np.repeat(np.arange(n), np.diff(self.pattern.indptr))
-        keys = rows * n + self.pattern.indices
-        self._k, self._m = (self._on_pattern(x, keys, n) for x in (k_upper, m_upper))
+        self._keys = rows * n + self.pattern.indices
         if not np.array_equal(self.pattern.indices[self.pattern.indptr[:-1]], np.arange(n)):
             raise EigenError("K − λM: a diagonal entry is missing (a DOF without stiffness or mass)")
+        self._k = self._m = np.zeros(len(self._keys))
         self._solver = None
         if pypardiso is not None:
             self._solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite
             self._solver.set_iparm(1, 1)
             self._solver.set_iparm(2, 3)
+            self._solver.set_iparm(21, 1)  # Bunch-Kaufman 1x1/2x2 pivots: a third faster solves here
             self._call(11, np.zeros((n, 1)))
 
-    @staticmethod
-    def _on_pattern(upper: sp.csr_matrix, keys: np.ndarray, n: int) -> np.ndarray:
-        upper = upper.tocoo()
-        values = np.zeros(len(keys))
-        values[np.searchsorted(keys, upper.row.astype(np.int64) * n + upper.col)] = upper.data
+    def set_pencil(self, stiffness: sp.spmatrix, mass: sp.spmatrix) -> None:
+        """The K and M that the next factorisations shift."""
+        self._k, self._m = (self._on_pattern(sp.triu(x, format="coo")) for x in (stiffness, mass))
+
+    def _on_pattern(self, upper: sp.coo_matrix) -> np.ndarray:
+        keys = upper.row.astype(np.int64) * self.pattern.shape[0] + upper.col
+        where = np.minimum(np.searchsorted(self._keys, keys), len(self._keys) - 1)
+        if not np.array_equal(self._keys[where], keys):
+            raise EigenError("K − λM: an entry outside the sparsity pattern given to PencilFactor")
+        values = np.zeros(len(self._keys))
+        np.add.at(values, where, upper.data)
         return values
 
     def _call(self, phase: int, rhs: np.ndarray, source: str = "K − λM") -> np.ndarray:
@@ -119,7 +126,8 @@ class PencilFactor:
             data[self.pattern.indices == dof] = 0.0  # the column, in the rows above
             data[row.start] = 1.0  # the diagonal comes first in its row (sorted upper triangle)
         if self._solver is None:
-            upper = sp.csr_matrix((data, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
+            upper = sp.csr_matrix((data, self.pattern.indices.copy(), self.pattern.indptr.copy()),
+                                  shape=self.pattern.shape)
             return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift)  # SuperLU: any sign
         self.pattern.data = data
         self._call(22, np.zeros((self.pattern.shape[0], 1)), source)
