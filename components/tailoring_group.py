@@ -1,12 +1,15 @@
-"""TailoringGroup: ply thicknesses and angles of the G18's wing design zones → laminates → modes →
-steady aerodynamic terms → elastic trim → deformation, mass and CG at several flight points (issue #7)."""
+"""TailoringGroup: ply thicknesses and angles of the G18's wing design zones → laminates → elastic trim →
+deformation, mass and CG at several flight points (issue #7); the trim on the whole structure (DirectTrimComp,
+the default) or in the modal subspace (ModalComp → ModalAeroComp → TrimComp)."""
 
 from __future__ import annotations
 
 import openmdao.api as om
 
 from aerotailor.aeroelastic.tailoring import TailoringData
+from aerotailor.components.deflection_comp import DeflectionComp
 from aerotailor.components.deformation_comp import DeformationComp
+from aerotailor.components.direct_trim_comp import DirectTrimComp
 from aerotailor.components.laminate_comp import LaminateComp
 from aerotailor.components.mass_comp import MassComp
 from aerotailor.components.modal_aero_comp import ModalAeroComp
@@ -19,61 +22,95 @@ from aerotailor.components.zone_stack_comp import ZoneStackComp
 class TailoringGroup(om.Group):
     """Design variables ``zone{z}.ply_thickness`` (m) and ``zone{z}.ply_angle`` (deg) of each design zone;
     outputs ``trim.alpha``, ``trim.elevator`` (rad), ``deformation.tip_deflection`` (m),
-    ``deformation.twist86``, ``deformation.tailboom`` (rad), ``bending.root_bending`` (N*m) per flight point,
+    ``deformation.twist86``, ``deformation.tailboom`` (rad), ``deformation.twist`` (rad, per flight point and
+    twist station of ``data.twist_y``), ``bending.root_bending`` (N*m) per flight point,
     ``mass.mass``,
     ``mass.structural_mass`` (kg) and ``mass.x_cg`` (m). The geometry-only data (AIC, splines, the zones'
-    basis matrices) come built in ``data``."""
+    basis matrices) come built in ``data``.
+
+    ``method="direct"`` solves the trim on the whole structure (its flexibility at the spline and output
+    DOFs, inertia relief; Nastran's SOL 144); ``"modal"`` on ``data.zoned.n_modes`` symmetric elastic modes,
+    the reference study's method, whose truncation converges slowly for the G18 at high dynamic pressure (at
+    280 km/h the twist at 86 % span is −0.40° with 12 modes, −1.77° with 40, −2.08° exact)."""
 
     def initialize(self) -> None:
         self.options.declare("data", types=TailoringData)
+        self.options.declare("method", default="direct", values=("direct", "modal"))
 
     def setup(self) -> None:
         data: TailoringData = self.options["data"]
         nz = len(data.zone_names)
         n_points, n_modes = len(data.speed), data.zoned.n_modes
-        n_rows = data.n_spline + data.output_matrix.shape[1]
+        direct = self.options["method"] == "direct"
         for z, stacking in enumerate(data.stackings):
             self.add_subsystem(f"zone{z}", LaminateComp(stacking=stacking, num_zones=1))
         self.add_subsystem("zones", ZoneStackComp(n_zones=nz))
         for z in range(nz):
             for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
                 self.connect(f"zone{z}.{name}", f"zones.{name}_{z}")
-        self.add_subsystem("modes", ModalComp(zoned=data.zoned))
-        for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
-            self.connect(f"zones.{name}", f"modes.{name}")
         self.add_subsystem("mass", MassComp(mass0=float(data.mass0), moment0=float(data.moment0),
                                             area=data.zone_area, x=data.zone_x, mass_per_area0=data.mass_per_area0))
         self.connect("zones.mass_per_area", "mass.mass_per_area")
+        if direct:
+            self._direct_trim(data)
+        else:
+            self._modal_trim(data)
+        # after the trim: a group runs its subsystems in the order they were added
+        self.add_subsystem("bending", RootBendingComp(n_points=n_points, n_modes=data.n_spline if direct else n_modes,
+                                                      bending_r=data.bending_r, reference_chord=float(data.chord),
+                                                      mass_moment0=float(data.wing_mass_moment0),
+                                                      zone_moment=data.zone_moment,
+                                                      mass_per_area0=data.mass_per_area0))
+        self.connect("zones.mass_per_area", "bending.mass_per_area")
+        self.promotes("bending", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
+        if direct:
+            self.connect("trim.displacements", "bending.eta", src_indices=om.slicer[:, :data.n_spline])
+            self.set_input_defaults("bending.bending_e", data.rigid_forces[:, :, 6], units="m**2")
+        else:
+            self.connect("trim.eta", "bending.eta")
+            self.connect("aero.bending_e", "bending.bending_e")
+        for name in ("alpha", "elevator"):
+            self.connect(f"trim.{name}", f"bending.{name}")
+        self.set_input_defaults("speed", data.speed, units="m/s")
+        self.set_input_defaults("density", data.density, units="kg/m**3")
+        self.set_input_defaults("nz", data.nz)
+        for z in range(nz):
+            self.set_input_defaults(f"zone{z}.ply_thickness", data.thickness[z][None, :], units="m")
+            self.set_input_defaults(f"zone{z}.ply_angle", data.angle[z][None, :], units="deg")
+
+    def _direct_trim(self, data: TailoringData) -> None:
+        """DirectTrimComp → DeflectionComp (the root bending then takes the spline displacements as its η and
+        the box weights' r_B as its per-η terms, constant)."""
+        n_points = len(data.speed)
+        self.add_subsystem("trim", DirectTrimComp(direct=data.direct))
+        for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            self.connect(f"zones.{name}", f"trim.{name}")
+        self.connect("mass.mass", "trim.mass")
+        self.connect("mass.x_cg", "trim.x_cg")
+        self.add_subsystem("deformation", DeflectionComp(matrix=data.output_matrix, first_row=data.n_spline,
+                                                         n_points=n_points))
+        self.connect("trim.displacements", "deformation.displacements")
+
+    def _modal_trim(self, data: TailoringData) -> None:
+        """ModalComp → ModalAeroComp → TrimComp → DeformationComp on the zoned modes."""
+        n_points, n_modes = len(data.speed), data.zoned.n_modes
+        n_rows = data.n_spline + data.output_matrix.shape[1]
+        self.add_subsystem("modes", ModalComp(zoned=data.zoned))
+        for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            self.connect(f"zones.{name}", f"modes.{name}")
         self.add_subsystem("aero", ModalAeroComp(work=data.work, forces=data.rigid_forces, n_rows=n_rows,
                                                  n_modes=n_modes))
         self.connect("modes.mode_shapes", "aero.mode_shapes")
-        self.add_subsystem("trim", TrimComp(n_points=n_points, n_modes=n_modes,
-                                                   reference_chord=float(data.chord)))
+        self.add_subsystem("trim", TrimComp(n_points=n_points, n_modes=n_modes, reference_chord=float(data.chord)))
         for name in ("q_ee", "q_er", "lift_e", "moment_e"):
             self.connect(f"aero.{name}", f"trim.{name}")
         self.connect("modes.omega2", "trim.omega2")
         self.connect("mass.mass", "trim.mass")
         self.connect("mass.x_cg", "trim.x_cg")
-        self.set_input_defaults("speed", data.speed, units="m/s")
-        self.set_input_defaults("density", data.density, units="kg/m**3")
-        self.set_input_defaults("nz", data.nz)
         self.set_input_defaults("trim.lift_r", data.lift_r, units="m**2")
         self.set_input_defaults("trim.moment_r", data.moment_r, units="m**3")
         self.add_subsystem("deformation", DeformationComp(matrix=data.output_matrix, first_row=data.n_spline,
                                                           n_points=n_points, n_modes=n_modes))
         self.connect("modes.mode_shapes", "deformation.mode_shapes")
         self.connect("trim.eta", "deformation.eta")
-        self.add_subsystem("bending", RootBendingComp(n_points=n_points, n_modes=n_modes, bending_r=data.bending_r,
-                                                      reference_chord=float(data.chord),
-                                                      mass_moment0=float(data.wing_mass_moment0),
-                                                      zone_moment=data.zone_moment,
-                                                      mass_per_area0=data.mass_per_area0))
-        for name in ("eta", "alpha", "elevator"):
-            self.connect(f"trim.{name}", f"bending.{name}")
-        self.connect("aero.bending_e", "bending.bending_e")
-        self.connect("zones.mass_per_area", "bending.mass_per_area")
         self.promotes("trim", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
-        self.promotes("bending", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
-        for z in range(nz):
-            self.set_input_defaults(f"zone{z}.ply_thickness", data.thickness[z][None, :], units="m")
-            self.set_input_defaults(f"zone{z}.ply_angle", data.angle[z][None, :], units="deg")

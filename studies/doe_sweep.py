@@ -12,13 +12,13 @@ import numpy as np
 import openmdao.api as om
 from openmdao.drivers.doe_generators import DOEGenerator
 from openmdao.utils.mpi import MPI
-from tailoring_setup import POINTS, DOEDriver, build_problem
+from tailoring_setup import POINTS, PULL_UP, DOEDriver, build_problem
 from tqdm import tqdm
 
 from aerotailor.post.files import save_figure, write_json
 
-OUTPUTS = {"tip_pullup_mm": ("g.deformation.tip_deflection", "mm", -1),
-           "twist86_pullup_deg": ("g.deformation.twist86", "deg", -1),
+OUTPUTS = {"tip_pullup_mm": ("g.deformation.tip_deflection", "mm", PULL_UP),
+           "twist86_pullup_deg": ("g.deformation.twist86", "deg", PULL_UP),
            "alpha_150_deg": ("g.trim.alpha", "deg", 0), "structural_mass_kg": ("g.mass.structural_mass", "kg", 0)}
 
 

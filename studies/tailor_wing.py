@@ -1,6 +1,7 @@
 """Minimise the G18 wing-skin laminate mass over the ply thicknesses and angles of three spanwise zones,
-with the tip deflection of the n_z = 4 pull-up at 280 km/h held to the baseline's (or --tip-limit-mm) and
-the twist at 86 % span and the elevator within bounds at every flight point; SLSQP on analytic totals."""
+with the tip deflection of each pull-up (n_z = 4 at 280 km/h, n_z = 5.3 at V_A) held to the baseline's (or
+--tip-limit-mm) and the twist at 86 % span and the elevator within bounds at every flight point; SLSQP on
+analytic totals."""
 
 from __future__ import annotations
 
@@ -9,31 +10,34 @@ from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
-from tailoring_setup import POINTS, build_problem
+from tailoring_setup import MANOEUVRES, POINTS, build_problem
 
 from aerotailor.post.files import save_figure, write_json
 
 
-def _state(problem, tip_limit: float, twist_limit: float, elevator_limit: float) -> dict:
+def _state(problem, tip_limit: np.ndarray, twist_limit: float, elevator_limit: float) -> dict:
     tip = problem.get_val("g.deformation.tip_deflection", units="mm")
     twist = problem.get_val("g.deformation.twist86", units="deg")
     elevator = problem.get_val("g.trim.elevator", units="deg")
-    constraints = {"tip_deflection_pullup_mm": float(tip[-1]), "twist86_deg": twist.tolist(),
+    constraints = {"tip_deflection_manoeuvre_mm": tip[MANOEUVRES].tolist(), "twist86_deg": twist.tolist(),
                    "elevator_deg": elevator.tolist()}
     # met to engineering tolerances: 0.01 mm, 0.001° (SLSQP ends within about 1e-4 of a bound)
-    feasible = bool(tip[-1] <= tip_limit + 0.01 and np.all(np.abs(twist) <= twist_limit + 1e-3)
+    feasible = bool(np.all(tip[MANOEUVRES] <= tip_limit + 0.01) and np.all(np.abs(twist) <= twist_limit + 1e-3)
                     and np.all(np.abs(elevator) <= elevator_limit + 1e-3))
     return {"objective": float(problem.get_val("g.mass.structural_mass", units="kg")[0]),
             "objective_name": "wing-skin laminate mass (kg)", "constraints": constraints, "feasible": feasible,
-            "tip_deflection_mm": tip.tolist(), "alpha_deg": problem.get_val("g.trim.alpha", units="deg").tolist()}
+            "tip_deflection_mm": tip.tolist(), "alpha_deg": problem.get_val("g.trim.alpha", units="deg").tolist(),
+            "twist_deg": problem.get_val("g.deformation.twist", units="deg").tolist()}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, required=True, help="output folder")
-    parser.add_argument("--tip-limit-mm", type=float, help="pull-up tip deflection limit (default: the baseline's)")
+    parser.add_argument("--tip-limit-mm", type=float,
+                        help="tip deflection limit of every pull-up (default: each one's baseline)")
     parser.add_argument("--twist-limit-deg", type=float, default=1.5, help="|twist at 86 %% span| limit (deg)")
-    parser.add_argument("--elevator-limit-deg", type=float, default=10.0, help="|elevator| limit (deg)")
+    parser.add_argument("--elevator-limit-deg", type=float, default=15.0,
+                        help="|elevator| limit (deg; the baseline needs -13.2 in the V_A pull-up)")
     parser.add_argument("--maxiter", type=int, default=60)
     parser.add_argument("--zones", type=int, nargs="+", help="design zones varied (default: all; 0 = root)")
     parser.add_argument("--variables", choices=("both", "thickness", "angle"), default="both",
@@ -57,8 +61,9 @@ def main() -> None:
     problem.driver.recording_options["includes"] = ["g.mass.structural_mass"]
     problem.setup()
     problem.run_model()
-    tip_limit = args.tip_limit_mm or float(problem.get_val("g.deformation.tip_deflection", units="mm")[-1])
-    model.add_constraint("g.deformation.tip_deflection", indices=[len(POINTS) - 1], upper=tip_limit, ref=1000.0,
+    baseline_tip = problem.get_val("g.deformation.tip_deflection", units="mm")[MANOEUVRES]
+    tip_limit = baseline_tip if args.tip_limit_mm is None else np.full(len(MANOEUVRES), args.tip_limit_mm)
+    model.add_constraint("g.deformation.tip_deflection", indices=MANOEUVRES, upper=tip_limit, ref=1000.0,
                          units="mm")
     model.add_constraint("g.deformation.twist86", lower=-args.twist_limit_deg, upper=args.twist_limit_deg,
                          units="deg")
@@ -81,11 +86,12 @@ def main() -> None:
               for z in range(len(data.thickness))}
     history = [case.get_objectives()["g.mass.structural_mass"][0]
                for case in (om.CaseReader(str(args.out / "tailor_wing.sql")).get_cases("driver"))]
-    _figures(args.out, history, initial, final)
+    _figures(args.out, history, initial, final, data.twist_y)
     result = {"initial": initial, "final": final, "optimizer": optimizer, "design": design,
               "zones": list(data.zone_names), "design_zones": list(zones), "variables": args.variables,
-              "limits": {"tip_deflection_pullup_mm": tip_limit, "twist86_deg": args.twist_limit_deg,
+              "limits": {"tip_deflection_manoeuvre_mm": tip_limit.tolist(), "twist86_deg": args.twist_limit_deg,
                          "elevator_deg": args.elevator_limit_deg},
+              "manoeuvre_points": MANOEUVRES, "twist_stations_y_m": data.twist_y.tolist(),
               "flight_points": [{"speed_kmh": p.speed_kmh, "nz": p.n_z} for p in POINTS],
               "files": {"recorder": "tailor_wing.sql", "convergence_png": "convergence.png",
                         "deformation_png": "before_after.png"}}
@@ -94,7 +100,7 @@ def main() -> None:
           f"{final['feasible']} ({optimizer['message']}); wrote {args.out / 'results.json'}")
 
 
-def _figures(out: Path, history: list, initial: dict, final: dict) -> None:
+def _figures(out: Path, history: list, initial: dict, final: dict, twist_y: np.ndarray) -> None:
     from matplotlib.figure import Figure
 
     figure = Figure(figsize=(6, 4), layout="constrained")
@@ -104,20 +110,25 @@ def _figures(out: Path, history: list, initial: dict, final: dict) -> None:
     ax.set_ylabel("wing-skin laminate mass (kg)")
     ax.grid(alpha=0.3)
     save_figure(out / "convergence.png", figure)
-    figure = Figure(figsize=(11, 4), layout="constrained")
+    figure = Figure(figsize=(12, 4.5), layout="constrained")
     axes = figure.subplots(1, 2)
-    labels = [f"{p.speed_kmh:g} km/h, n_z {p.n_z:g}" for p in POINTS]
+    labels = [f"{p.speed_kmh:g} km/h\nn_z {p.n_z:g}" for p in POINTS]
     x = np.arange(len(POINTS))
-    for ax, key, title in ((axes[0], "tip_deflection_mm", "tip deflection (mm)"),
-                           (axes[1], None, "twist at 86 % span (deg)")):
-        before = initial[key] if key else initial["constraints"]["twist86_deg"]
-        after = final[key] if key else final["constraints"]["twist86_deg"]
-        ax.bar(x - 0.2, before, 0.4, label="baseline")
-        ax.bar(x + 0.2, after, 0.4, label="tailored")
-        ax.set_xticks(x, labels)
-        ax.set_title(title)
-        ax.grid(alpha=0.3, axis="y")
-        ax.legend()
+    axes[0].bar(x - 0.2, initial["tip_deflection_mm"], 0.4, label="baseline")
+    axes[0].bar(x + 0.2, final["tip_deflection_mm"], 0.4, label="tailored")
+    axes[0].set_xticks(x, labels)
+    axes[0].set_title("tip deflection (mm)")
+    axes[0].grid(alpha=0.3, axis="y")
+    axes[0].legend()
+    for k, label in enumerate(labels):
+        name, colour = label.replace("\n", ", "), f"C{k}"
+        for state, style, word in ((initial, "--", "baseline"), (final, "-", "tailored")):
+            axes[1].plot(twist_y, state["twist_deg"][k], ls=style, marker="o", ms=3, color=colour,
+                         label=f"{name} {word}")
+    axes[1].set_xlabel("span station y (m)")
+    axes[1].set_title("wing twist relative to the root, leading edge up (deg)")
+    axes[1].grid(alpha=0.3)
+    axes[1].legend(fontsize=7)
     save_figure(out / "before_after.png", figure)
 
 

@@ -1,8 +1,12 @@
 """The tailoring problem the studies share: the coarse G18, its three wing-skin zones as design zones, and
-the flight points of DESIGN §4 (level flight at 150 and 280 km/h, an n_z = 4 pull-up at 280 km/h), on the
-first 12 symmetric elastic modes (those of the first 24 of either symmetry): with 6 the pull-up's tip
-deflection and root bending are 6 % and 3 % short of their converged values, with 12 within 0.1 % of 18's
-(as the trim sweep's mode-convergence table shows too)."""
+the flight points of DESIGN §4-5: level flight at 150 and 280 km/h, the n_z = 4 pull-up at V_NE = 280 km/h
+and the n_z = 5.3 pull-up at V_A, on the first 12 symmetric elastic modes (those of the first 24 of either
+symmetry): with 6 the pull-up's tip deflection and root bending are 6 % and 3 % short of their converged
+values, with 12 within 0.1 % of 18's (as the trim sweep's mode-convergence table shows too).
+
+V_A = V_S1 √n_1 (CS 22.335) ≈ 193 km/h: V_S1 = √(2 m g / (ρ S C_L,max)) ≈ 84 km/h for the 525 kg reference
+case, S = 11.1 m² and an assumed C_L,max ≈ 1.4 of a 13-14 % glider section with the flaps neutral (DESIGN
+gives no V_A)."""
 
 from __future__ import annotations
 
@@ -13,13 +17,19 @@ import openmdao.api as om
 from aerotailor.aeroelastic.tailoring import FlightPoint, build_tailoring_data
 from aerotailor.components.tailoring_group import TailoringGroup
 
-POINTS = [FlightPoint(150.0, 1.0), FlightPoint(280.0, 1.0), FlightPoint(280.0, 4.0)]
+V_A_KMH = 193.0
+POINTS = [FlightPoint(150.0, 1.0), FlightPoint(280.0, 1.0), FlightPoint(280.0, 4.0), FlightPoint(V_A_KMH, 5.3)]
+PULL_UP = 2  # the n_z = 4 pull-up at V_NE among POINTS
+MANOEUVRES = [k for k, point in enumerate(POINTS) if point.n_z > 1.0]
 
 
-def build_problem(out: Path, mesh: str = "coarse", n_modes: int = 12, driver=None) -> tuple[om.Problem, object]:
+def build_problem(out: Path, mesh: str = "coarse", n_modes: int = 12, driver=None,
+                  method: str = "direct") -> tuple[om.Problem, object]:
+    """The problem with the group as ``g``; ``method`` "direct" (the trim on the whole structure) or "modal"
+    (on ``n_modes`` symmetric elastic modes)."""
     data = build_tailoring_data(None, mesh, out / "structure", POINTS, n_modes=n_modes)
     problem = om.Problem(reports=False)
-    problem.model.add_subsystem("g", TailoringGroup(data=data))
+    problem.model.add_subsystem("g", TailoringGroup(data=data, method=method))
     if driver is not None:
         problem.driver = driver
     return problem, data

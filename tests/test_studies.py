@@ -18,48 +18,52 @@ def _run(script: str, *args: str) -> None:
 
 
 def test_doe_sweep_records_cases(tmp_path) -> None:
-    """Three Latin-hypercube cases over the ply angles: all recorded, none failed, the pull-up tip deflection
-    of each case within 15 % of the baseline's 972 mm (angles ±30° move it by a few per cent) and the
-    laminate mass unchanged (angles do not weigh)."""
+    """Three Latin-hypercube cases over the ply angles: all recorded, none failed, the n_z = 4 pull-up's tip
+    deflection of each case within 15 % of the baseline's 987 mm (angles ±30° move it by a few per cent) and
+    the laminate mass unchanged (angles do not weigh)."""
     _run("doe_sweep.py", "--samples", "3", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     assert data["n_cases"] == 3 and data["n_failed"] == 0
     for case in data["cases"]:
-        assert abs(case["tip_pullup_mm"] / 972.1 - 1) < 0.15
+        assert abs(case["tip_pullup_mm"] / 987.0 - 1) < 0.15
         assert case["structural_mass_kg"] == data["cases"][0]["structural_mass_kg"]
     assert (tmp_path / "pairs.png").stat().st_size > 1000 and (tmp_path / "doe.sql").is_file()
 
 
 def test_tailor_wing_short_optimisation(tmp_path) -> None:
-    """A short SLSQP run on analytic totals: the outer skin zone's ply thicknesses only, 12 iterations. The
-    skin gets lighter (0.67 kg seen) with every constraint met: the pull-up tip deflection at its limit
-    (the baseline's), the twist and elevator within bounds; results.json keeps the issue's contract.
-    (SLSQP has not converged by then; the full study, all zones' thicknesses and angles, converges in
-    24 iterations in about half a minute.)"""
-    _run("tailor_wing.py", "--zones", "2", "--variables", "thickness", "--maxiter", "12", "--out", str(tmp_path))
+    """A short SLSQP run on analytic totals: the two outer skin zones, 20 iterations, the twist limit at 2.5°
+    so that the baseline is feasible (at the default 1.5° it is not: its twist at 86 % span is −2.08° at
+    280 km/h). The skin gets lighter (26.8 → 22.7 kg seen) with every constraint met: the V_A pull-up's tip
+    deflection at its limit (the baseline's) and the 280 km/h twist on its bound; results.json keeps the
+    issue's contract."""
+    _run("tailor_wing.py", "--zones", "1", "2", "--maxiter", "20", "--twist-limit-deg", "2.5", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
-    initial, final = data["initial"], data["final"]
-    assert initial["feasible"] and final["feasible"] and data["optimizer"]["iterations"] == 12
-    assert final["objective"] < initial["objective"] - 0.3  # kg
-    limit = data["limits"]["tip_deflection_pullup_mm"]
-    assert limit == pytest.approx(initial["constraints"]["tip_deflection_pullup_mm"], rel=1e-9)
-    assert final["constraints"]["tip_deflection_pullup_mm"] == pytest.approx(limit, rel=1e-4)  # active
-    assert max(abs(t) for t in final["constraints"]["twist86_deg"]) <= data["limits"]["twist86_deg"] + 1e-3
-    assert data["design_zones"] == [2] and data["variables"] == "thickness"
+    initial, final, limits = data["initial"], data["final"], data["limits"]
+    assert initial["feasible"] and final["feasible"] and data["optimizer"]["iterations"] == 20
+    assert final["objective"] < initial["objective"] - 2.0  # kg
+    assert limits["tip_deflection_manoeuvre_mm"] == pytest.approx(initial["constraints"]["tip_deflection_manoeuvre_mm"],
+                                                                rel=1e-9)
+    assert final["constraints"]["tip_deflection_manoeuvre_mm"][1] == pytest.approx(
+        limits["tip_deflection_manoeuvre_mm"][1], rel=1e-4)  # active
+    assert max(abs(t) for t in final["constraints"]["twist86_deg"]) == pytest.approx(2.5, abs=1e-3)
+    assert data["design_zones"] == [1, 2] and data["variables"] == "both"
+    assert np.array(final["twist_deg"]).shape == (len(data["flight_points"]), len(data["twist_stations_y_m"]))
     for name in ("convergence_png", "deformation_png", "recorder"):
         assert (tmp_path / data["files"][name]).stat().st_size > 1000
 
 
 def test_tailor_wing_converges(tmp_path) -> None:
     """The study as shipped (all three zones' ply thicknesses and angles, SLSQP on analytic totals) converges
-    (24 iterations seen, about half a minute) to a much lighter wing skin (26.8 → 10.7 kg seen) with every
-    constraint met; the twist at 86 % span in the pull-up ends on its bound (active)."""
+    (28 iterations seen, about 40 s) from an infeasible baseline (its twist at 86 % span −2.08° at 280 km/h,
+    the limit ±1.5°) to a lighter wing skin (26.8 → 25.3 kg seen) with every constraint met; the twist at
+    280 km/h ends on its bound (active)."""
     _run("tailor_wing.py", "--out", str(tmp_path))
     data = json.loads((tmp_path / "results.json").read_text())
     initial, final, limits = data["initial"], data["final"], data["limits"]
-    assert data["optimizer"]["success"] and initial["feasible"] and final["feasible"]
-    assert final["objective"] < 0.6 * initial["objective"]
-    assert final["constraints"]["tip_deflection_pullup_mm"] <= limits["tip_deflection_pullup_mm"] + 0.01
+    assert data["optimizer"]["success"] and not initial["feasible"] and final["feasible"]
+    assert final["objective"] < initial["objective"] - 1.0  # kg
+    assert np.all(np.array(final["constraints"]["tip_deflection_manoeuvre_mm"])
+                  <= np.array(limits["tip_deflection_manoeuvre_mm"]) + 0.01)
     twist = np.array(final["constraints"]["twist86_deg"])
     assert np.all(np.abs(twist) <= limits["twist86_deg"] + 1e-3)
     assert np.abs(twist).max() == pytest.approx(limits["twist86_deg"], abs=1e-3)

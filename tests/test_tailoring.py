@@ -11,26 +11,38 @@ OUTPUTS = ("g.trim.alpha", "g.trim.elevator", "g.deformation.tip_deflection", "g
            "g.bending.root_bending", "g.mass.structural_mass")
 
 
-@pytest.fixture(scope="module")
-def problem(tmp_path_factory):
+def _problem(tmp_path_factory, method: str, n_modes: int = 12):
     import openmdao.api as om
 
     from aerotailor.components.tailoring_group import TailoringGroup
 
     data = build_tailoring_data(None, "coarse", tmp_path_factory.mktemp("tailoring"),
-                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 4.0)], n_modes=12)
-    p = om.Problem()
-    p.model.add_subsystem("g", TailoringGroup(data=data))
+                                [FlightPoint(150.0, 1.0), FlightPoint(280.0, 1.0), FlightPoint(280.0, 4.0)],
+                                n_modes=n_modes)
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("g", TailoringGroup(data=data, method=method))
     p.setup()
     p.run_model()
     return p, data
 
 
-def test_group_equals_the_core_trim(problem) -> None:
+@pytest.fixture(scope="module")
+def problem(tmp_path_factory):
+    """The studies' model: the trim on the whole structure."""
+    return _problem(tmp_path_factory, "direct")
+
+
+@pytest.fixture(scope="module")
+def modal_problem(tmp_path_factory):
+    """The modal chain on the first 12 symmetric elastic modes."""
+    return _problem(tmp_path_factory, "modal")
+
+
+def test_modal_group_equals_the_core_trim(modal_problem) -> None:
     """At the baseline layup the group's α, elevator and tip deflection equal the core's: the zones' modes
     (ZonedModes), the aerodynamic terms from the work matrices, trim() and the output rows; and the mass is
     the glider's 525 kg reference case."""
-    p, data = problem
+    p, data = modal_problem
     props = [st.properties(t[None], a[None]) for st, t, a in zip(data.stackings, data.thickness, data.angle,
                                                                   strict=True)]
     modes = data.zoned.solve(*(np.concatenate([getattr(x, f) for x in props])
@@ -50,7 +62,7 @@ def test_group_equals_the_core_trim(problem) -> None:
         assert p.get_val("g.deformation.tip_deflection")[k] == pytest.approx(tip, rel=1e-6)
 
 
-def test_design_modes_match_the_analysis_model(problem, tmp_path) -> None:
+def test_design_modes_match_the_analysis_model(modal_problem, tmp_path) -> None:
     """At the baseline layup the zones' modes (laminates from the plies, the zones' non-structural mass
     kept, the symmetric motions only) are the glider's own symmetric elastic modes (hinges locked; picked
     out of all its modes by their mirror images): each frequency at or above the glider's, the first ten
@@ -60,14 +72,14 @@ def test_design_modes_match_the_analysis_model(problem, tmp_path) -> None:
     1.690 Hz)."""
     from aerotailor.aeroelastic.glider_trim import build_trim_model
 
-    p, data = problem
+    p, data = modal_problem
     full = build_trim_model(None, "coarse", tmp_path, n_elastic=data.zoned.n_modes).frequencies_hz
     zoned = np.sqrt(p.get_val("g.modes.omega2")) / (2 * np.pi)
     assert np.all(zoned >= full * (1 - 1e-6)), np.round(zoned / full - 1, 4)  # Courant-Fischer, mode by mode
     assert np.all(zoned[:10] <= 1.03 * full[:10]) and np.all(zoned <= 1.05 * full), np.round(zoned / full - 1, 4)
 
 
-def test_root_bending_equals_the_glider_sweep(problem, tmp_path) -> None:
+def test_root_bending_equals_the_glider_sweep(modal_problem, tmp_path) -> None:
     """The group's root bending moment (the right wing's lift outboard of the root through the transposed
     AIC, less the wing's inertia) against the core trim sweep, which takes the loads of the trimmed state
     box by box in its own basis (20 symmetric elastic modes of the whole glider, not the group's 12 of
@@ -76,19 +88,41 @@ def test_root_bending_equals_the_glider_sweep(problem, tmp_path) -> None:
     from aerotailor.aeroelastic.glider_sweep import sweep
     from aerotailor.aeroelastic.glider_trim import build_trim_model
 
-    p, data = problem
+    p, data = modal_problem
     model = build_trim_model(None, "coarse", tmp_path)
     group = p.get_val("g.bending.root_bending")
     for k, (speed, n_z) in enumerate(zip(data.speed * 3.6, data.nz, strict=True)):
         core = sweep(model, np.array([speed]), float(n_z), models=("elastic",), progress=False)
         reference = core.rows[0]["root_bending_Nm"]
         assert group[k] == pytest.approx(reference, rel=0.01), (speed, n_z)
-    assert group[1] > 3.0 * group[0] > 0
+    assert group[2] > 3.0 * group[0] > 0
 
 
-def test_total_derivatives_against_finite_differences(problem) -> None:
-    """compute_totals (analytic through every component: CLT, Nelson's eigenvector derivatives, the GAF,
-    the trim's own solve, the root bending) against central differences of the whole model for every ply
+def test_modal_trim_converges_to_the_direct_one(problem, tmp_path_factory) -> None:
+    """The whole-structure trim is the modal trim with every mode (tests/test_direct_trim.py, exactly, on a
+    plate); on the G18 the modal trim approaches it slowly: with 150 symmetric modes closer than with 12 in
+    every output, α, tip deflection, twist and root bending within 1.2 % of their largest value over the
+    flight points (seen: tip deflection at 280 km/h −133.8 against −135.1 mm), while the 12 modes of the modal chain miss the twist at 280 km/h by 1.7° (−0.40° against
+    −2.08°): the first wing torsion mode lies above the twelfth symmetric mode."""
+    p, _ = problem
+    modal, _ = _problem(tmp_path_factory, "modal", n_modes=150)
+    few, _ = _problem(tmp_path_factory, "modal", n_modes=12)
+    for name in ("g.trim.alpha", "g.trim.elevator", "g.deformation.tip_deflection", "g.deformation.twist86",
+                 "g.bending.root_bending"):
+        exact = p.get_val(name)
+        errors = [np.abs(x.get_val(name) - exact).max() / np.abs(exact).max() for x in (few, modal)]
+        assert errors[1] < errors[0], name
+        if name != "g.trim.elevator":  # the elevator converges slowest (seen 3 % with 150 modes, 23 % with 12)
+            assert errors[1] <= 0.012, name
+    twist = [x.get_val("g.deformation.twist86", units="deg")[1] for x in (few, p)]
+    assert twist[0] - twist[1] > 1.5
+
+
+@pytest.mark.parametrize("fixture", ["problem", "modal_problem"])
+def test_total_derivatives_against_finite_differences(fixture, request) -> None:
+    """compute_totals (analytic through every component: CLT, the whole-structure trim's flexibility and
+    trim derivatives, or Nelson's eigenvector derivatives, the GAF and the modal trim's own solve; the root
+    bending) of both the direct and the modal model against central differences of the whole model for every ply
     thickness and angle of the three zones, to 1e-5 of the block's largest entry (the issue's figure)
     plus twice the reference's own error estimate.
 
@@ -100,7 +134,7 @@ def test_total_derivatives_against_finite_differences(problem) -> None:
     |R(1°) − R(0.5°)|. (Seen for the pull-up's α per zone 2's first ply angle: analytic 1.09073e-6 rad/deg,
     R(1°) 1.08990e-6, R(0.5°) 1.09066e-6, D(0.1°) 1.09069e-6: the extrapolation from the larger steps is
     the one the estimate has to cover.)"""
-    p, data = problem
+    p, data = request.getfixturevalue(fixture)
     wrt = [f"g.zone{z}.{name}" for z in range(len(data.stackings)) for name in ("ply_thickness", "ply_angle")]
     analytic = p.compute_totals(of=list(OUTPUTS), wrt=wrt)
     for name in wrt:

@@ -32,7 +32,8 @@ def test_modal_aero_comp_partials() -> None:
 
 
 def test_deformation_comp_partials() -> None:
-    comp = DeformationComp(matrix=RNG.normal(size=(3, 4)), first_row=N_SPLINE, n_points=N_POINTS, n_modes=N_MODES)
+    """Tip deflection, twist at 86 %, tail boom and the twist at two stations."""
+    comp = DeformationComp(matrix=RNG.normal(size=(5, 4)), first_row=N_SPLINE, n_points=N_POINTS, n_modes=N_MODES)
     _check(comp, {"mode_shapes": RNG.normal(size=(N_SPLINE + 4, N_MODES)), "eta": RNG.normal(size=(N_POINTS, N_MODES))})
 
 

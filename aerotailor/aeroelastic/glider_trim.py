@@ -144,27 +144,61 @@ def build_trim_model(config_path: str | Path | None, density: str, out: str | Pa
                            groups, g_kg, d_jg, rows, root_y, moment)
 
 
-def output_grids(glider: Glider) -> np.ndarray:
+def output_grids(glider: Glider, twist_stations: tuple[float, ...] = ()) -> np.ndarray:
     """Point indices of the grids the deformation outputs read: the front and rear spar grids (mid height)
-    of the right wing's root, tip and 86 % ribs and of the fin's root rib."""
-    return np.array([g for pair in _rib_pairs(glider).values() for g in pair])
+    of the right wing's root, tip and 86 % ribs, of the fin's root rib and of the ribs nearest the
+    ``twist_stations`` (fractions of the wing's span from the root rib to the tip rib)."""
+    pairs = list(_rib_pairs(glider).values()) + [pair for pair, _ in _station_ribs(glider, twist_stations)]
+    return np.array([g for pair in pairs for g in pair])
+
+
+def _rib_grids(glider: Glider, surface, station: int) -> tuple[int, int]:
+    points = glider.model.points
+    columns = surface.ribs[station]
+    mid = columns.shape[1] // 2
+    front, rear = columns[surface.front_column, mid], columns[surface.rear_column, mid]
+    return points.index(np.array([front]))[0], points.index(np.array([rear]))[0]
+
+
+def _station_ribs(glider: Glider, fractions) -> list[tuple[tuple[int, int], float]]:
+    """Per fraction of the span the right wing's rib nearest to it: its spar grids and its y (m)."""
+    wing = glider.mesh.surfaces["wing_right"]
+    stations = sorted(wing.ribs)
+    y0, y1 = wing.stations[stations[0]], wing.stations[stations[-1]]
+    chosen = []
+    for fraction in fractions:
+        if not 0.0 <= fraction <= 1.0:
+            raise InputError(f"twist station {fraction}: a fraction of the wing's span in 0..1 expected")
+        station = min(stations, key=lambda s: abs(wing.stations[s] - (y0 + fraction * (y1 - y0))))
+        chosen.append((_rib_grids(glider, wing, station), float(wing.stations[station])))
+    return chosen
 
 
 def _rib_pairs(glider: Glider) -> dict:
-    points = glider.model.points
     wing, fin = glider.mesh.surfaces["wing_right"], glider.mesh.surfaces["fin"]
-
-    def rib_grids(surface, station: int) -> tuple[int, int]:
-        columns = surface.ribs[station]
-        mid = columns.shape[1] // 2
-        front, rear = columns[surface.front_column, mid], columns[surface.rear_column, mid]
-        return points.index(np.array([front]))[0], points.index(np.array([rear]))[0]
-
     stations = sorted(wing.ribs)
     span = wing.stations[stations[-1]]
     station86 = min(stations, key=lambda s: abs(wing.stations[s] - 0.86 * span))
-    return {"root": rib_grids(wing, stations[0]), "tip": rib_grids(wing, stations[-1]),
-            "station86": rib_grids(wing, station86), "fin_root": rib_grids(fin, sorted(fin.ribs)[0])}
+    return {"root": _rib_grids(glider, wing, stations[0]), "tip": _rib_grids(glider, wing, stations[-1]),
+            "station86": _rib_grids(glider, wing, station86),
+            "fin_root": _rib_grids(glider, fin, sorted(fin.ribs)[0])}
+
+
+def _pitch(points, shapes: np.ndarray, grids: tuple[int, int]) -> np.ndarray:
+    """Nose-up rotation of a rib from its spar grids: (w_front − w_rear) / (x_rear − x_front)."""
+    front, rear = grids
+    dx = points.xyz[rear, 0] - points.xyz[front, 0]
+    return (_basic_z(points, shapes, front) - _basic_z(points, shapes, rear)) / dx
+
+
+def twist_rows(glider: Glider, shapes: np.ndarray, fractions: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Wing twist relative to the root rib (rad, leading edge up) per column of ``shapes`` at the ribs
+    nearest the span ``fractions``, (n_stations, n_columns), and those ribs' y (m)."""
+    points = glider.model.points
+    root = _pitch(points, shapes, _rib_pairs(glider)["root"])
+    ribs = _station_ribs(glider, fractions)
+    rows = np.array([_pitch(points, shapes, pair) - root for pair, _ in ribs]).reshape(len(ribs), -1)
+    return rows, np.array([y for _, y in ribs])
 
 
 def output_rows(glider: Glider, shapes: np.ndarray, mass) -> tuple[dict, float, float]:
@@ -172,16 +206,10 @@ def output_rows(glider: Glider, shapes: np.ndarray, mass) -> tuple[dict, float, 
     wing's static moment of mass about the root (kg m) for the inertia part of the root bending moment."""
     points = glider.model.points
     ribs = _rib_pairs(glider)
-
-    def pitch(grids: tuple[int, int]) -> np.ndarray:  # (w_front − w_rear) / (x_rear − x_front), nose-up
-        front, rear = grids
-        dx = points.xyz[rear, 0] - points.xyz[front, 0]
-        return (_basic_z(points, shapes, front) - _basic_z(points, shapes, rear)) / dx
-
     root, tip = ribs["root"], ribs["tip"]
     rows = {"tip_deflection_m": _basic_z(points, shapes, tip[0]) - _basic_z(points, shapes, root[0]),
-            "twist86_rad": pitch(ribs["station86"]) - pitch(root),
-            "tailboom_rad": pitch(ribs["fin_root"]) - pitch(root)}
+            "twist86_rad": _pitch(points, shapes, ribs["station86"]) - _pitch(points, shapes, root),
+            "tailboom_rad": _pitch(points, shapes, ribs["fin_root"]) - _pitch(points, shapes, root)}
     root_y = float(points.xyz[root[0], 1])
     # inertia of the right wing: the consistent-mass force of a unit upward acceleration on its grids
     force = mass @ rigid_body_modes(points, np.zeros(3))[:, 2]

@@ -24,7 +24,15 @@ from aerotailor.aero.glider_lattice import glider_lattice
 from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
 from aerotailor.aero.glider_spline import glider_splines
 from aerotailor.aero.vlm import aic
-from aerotailor.aeroelastic.glider_trim import DENSITY, SPEED_OF_SOUND, output_grids, output_rows, root_bending_arms
+from aerotailor.aeroelastic.direct_trim import DirectTrim, FlightTerms
+from aerotailor.aeroelastic.glider_trim import (
+    DENSITY,
+    SPEED_OF_SOUND,
+    output_grids,
+    output_rows,
+    root_bending_arms,
+    twist_rows,
+)
 from aerotailor.errors import InputError
 from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.materials import Stacking
@@ -37,6 +45,7 @@ from aerotailor.structure.glider_model import build_glider
 from aerotailor.structure.mass_properties import mass_properties
 
 DESIGN_ZONES = ("wing_skin_1", "wing_skin_2", "wing_skin_3")
+TWIST_STATIONS = (0.25, 0.5, 0.75, 0.86, 1.0)  # fractions of the span from the root rib to the tip rib
 
 
 @dataclass
@@ -53,7 +62,9 @@ class TailoringData:
     thickness: list[np.ndarray]  # baseline ply thicknesses per zone (m)
     angle: list[np.ndarray]  # baseline ply angles per zone (deg)
     n_spline: int  # the first n_spline output DOFs are the spline DOFs
-    output_matrix: np.ndarray  # (3, n_out - n_spline): tip deflection, twist86, tail boom per shape DOF
+    output_matrix: np.ndarray  # (3 + n_twist, n_out - n_spline): tip deflection, twist86, tail boom, twist at
+    # the twist stations, per shape DOF
+    twist_y: np.ndarray  # (n_twist,) y of the ribs the twist stations fell on (m)
     work: np.ndarray  # (n_points, n_s, n_s)
     rigid_forces: np.ndarray  # (n_points, n_s, 7): g (α, q̂, δ, shape), r_L, r_M, r_B
     lift_r: np.ndarray  # (n_points, 4)
@@ -70,11 +81,12 @@ class TailoringData:
     zone_area: np.ndarray  # shell area per design zone (m²)
     zone_x: np.ndarray  # area centroid x per zone (m)
     mass_per_area0: np.ndarray  # baseline laminate mass per area per zone
+    direct: DirectTrim | None = None  # the same trim on the whole structure (no modal truncation)
 
 
 def build_tailoring_data(config_path, density: str, out: str | Path, points: list[FlightPoint],
                          n_modes: int = 12, zones: tuple[str, ...] = DESIGN_ZONES,
-                         tolerance: float = 1e-10) -> TailoringData:
+                         twist_stations: tuple[float, ...] = TWIST_STATIONS, tolerance: float = 1e-10) -> TailoringData:
     """Everything geometric of the tailoring model, once; ``tolerance``: the eigen solver's residual, tight
     so that finite differences of the outputs (and the optimiser's line searches) see smooth functions."""
     glider = build_glider(config_path, density, out, lock_hinges=True)
@@ -98,7 +110,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     g_s, d_s = g_kg[:, spline_dofs].toarray(), d_jg[:, spline_dofs].toarray()
 
     mass = mass_matrix(model)
-    shape_dofs, output_matrix, root_y, wing_mass_moment = _deformation_rows(glider, mass)
+    shape_dofs, output_matrix, twist_y, root_y, wing_mass_moment = _deformation_rows(glider, mass, twist_stations)
     # longitudinal trim of a symmetric glider loads only its symmetric modes: those alone (3 rigid-body modes)
     zoned = ZonedModes(model, design, len(zones), np.concatenate([spline_dofs, shape_dofs]), n_modes, n_skip=3,
                        tolerance=tolerance, symmetric=True)
@@ -128,27 +140,35 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     area, x_centroid, zone_moment = _zone_areas(model, design, len(zones), root_y)
     mass0 = np.array([float(st.properties(lam.thicknesses[None], lam.angles_deg[None]).mass_per_area[0])
                       for st, lam in zip(stackings, laminates, strict=True)])  # the laminate alone (no NSM)
-    return TailoringData(zoned, tuple(zones), stackings, [lam.thicknesses for lam in laminates],
-                         [lam.angles_deg for lam in laminates], len(spline_dofs), output_matrix, np.array(works),
+    data = TailoringData(zoned, tuple(zones), stackings, [lam.thicknesses for lam in laminates],
+                         [lam.angles_deg for lam in laminates], len(spline_dofs), output_matrix, twist_y,
+                         np.array(works),
                          np.array(forces), np.array(lift_r), np.array(moment_r), np.array(bending_r),
                          wing_mass_moment, zone_moment,
                          np.array([p.speed_kmh / 3.6 for p in points]), np.full(len(points), DENSITY),
                          np.array([p.n_z for p in points]), chord, properties.mass, properties.mass * properties.cg[0],
                          area, x_centroid, mass0)
+    terms = FlightTerms(data.work, data.rigid_forces, data.lift_r, data.moment_r, data.speed, data.density, data.nz,
+                        float(chord))
+    data.direct = DirectTrim(zoned, model.points, len(spline_dofs), terms, str(glider.deck))
+    return data
 
 
-def _deformation_rows(glider, mass) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """The translational DOFs of the grids the deformation outputs read, the rows (3, n) that turn a
-    displacement of those DOFs into tip deflection (m), twist at 86 % span and tail-boom angle (rad), the
-    wing root's y and the right wing's static moment of mass about it (kg m)."""
+def _deformation_rows(glider, mass, twist_stations) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+    """The translational DOFs of the grids the deformation outputs read, the rows (3 + n_twist, n) that turn
+    a displacement of those DOFs into tip deflection (m), twist at 86 % span, tail-boom angle and twist at
+    the twist stations (rad), those stations' y, the wing root's y and the right wing's static moment of
+    mass about it (kg m)."""
     points = glider.model.points
-    grids = output_grids(glider)
+    grids = output_grids(glider, twist_stations)
     dofs = np.unique((points.dof_offset[grids][:, None] + np.arange(3)).ravel())
     unit = np.zeros((points.n_dof, len(dofs)))
     unit[dofs, np.arange(len(dofs))] = 1.0
     rows, root_y, wing_mass_moment = output_rows(glider, unit, mass)
-    return dofs, np.array([rows[name] for name in ("tip_deflection_m", "twist86_rad", "tailboom_rad")]), root_y, \
-        wing_mass_moment
+    twist, twist_y = twist_rows(glider, unit, twist_stations)
+    matrix = np.vstack([np.array([rows[name] for name in ("tip_deflection_m", "twist86_rad", "tailboom_rad")]),
+                        twist])
+    return dofs, matrix, twist_y, root_y, wing_mass_moment
 
 
 def _zone_areas(model, design: np.ndarray, n_zones: int, root_y: float) -> tuple[np.ndarray, ...]:

@@ -77,6 +77,7 @@ class ZonedModes:
         if zones.shape != model.shells.ids.shape or zones.max(initial=-1) >= n_zones:
             raise InputError(f"zones: one entry per shell in 0..{n_zones - 1} or -1 expected")
         self.n_zones, self.n_modes, self.n_skip, self.tolerance = n_zones, n_modes, n_skip, tolerance
+        self.symmetric = symmetric
         self.output_dofs = np.asarray(output_dofs, dtype=np.int64)
         shells = model.shells
         fixed = replace(model, shells=_select(shells, zones < 0))
@@ -85,6 +86,7 @@ class ZonedModes:
         t = self.reduction.transform
         if symmetric:  # the xz-symmetric motions only: u = T P u_s
             t = (t @ symmetric_basis(model.points, self.reduction, model.source)).tocsr()
+        self.transform = t  # u = T (P) u_f: the free (symmetric) set to every DOF
         self.output_rows = t[self.output_dofs]
         k0, m0 = assemble(fixed)
         # the design zones' non-structural mass (NSM of their PCOMP/PSHELL) stays: only μ_z is designed
@@ -199,21 +201,27 @@ def _to_inputs(d_omega: np.ndarray, d_shape: np.ndarray) -> dict[str, np.ndarray
     """Derivatives with respect to parameters → with respect to each entry of the A, B, D, H inputs."""
     out = {}
     for name, arr in (("omega2", d_omega), ("shapes", d_shape)):
-        lead = arr.shape[:-2]
-        nz = arr.shape[-2]
-        blocks = {"A": np.zeros((*lead, nz, 3, 3)), "B": np.zeros((*lead, nz, 3, 3)),
-                  "D": np.zeros((*lead, nz, 3, 3)), "H": np.zeros((*lead, nz, 2, 2))}
-        for p, (block, i, j) in enumerate(PARAMETERS):
-            value = arr[..., p]
-            if i == j:
-                blocks[block][..., i, i] = value
-            else:  # the parameter is the mean of entries (i, j) and (j, i)
-                blocks[block][..., i, j] = 0.5 * value
-                blocks[block][..., j, i] = 0.5 * value
-        for block, values in blocks.items():
+        for block, values in parameter_entries(arr).items():
             out[f"d{name}_d{block}"] = values
-        out[f"d{name}_dmass"] = arr[..., len(PARAMETERS)]
     return out
+
+
+def parameter_entries(arr: np.ndarray) -> dict[str, np.ndarray]:
+    """(..., zones, 21 + 1) derivatives by the zone parameters and mass per area → by each entry of the
+    inputs: ``A``, ``B``, ``D`` (..., zones, 3, 3), ``H`` (..., zones, 2, 2) and ``mass`` (..., zones). A
+    parameter is the mean of entries (i, j) and (j, i), so each gets half of an off-diagonal derivative."""
+    lead = arr.shape[:-2]
+    nz = arr.shape[-2]
+    blocks = {"A": np.zeros((*lead, nz, 3, 3)), "B": np.zeros((*lead, nz, 3, 3)),
+              "D": np.zeros((*lead, nz, 3, 3)), "H": np.zeros((*lead, nz, 2, 2))}
+    for p, (block, i, j) in enumerate(PARAMETERS):
+        value = arr[..., p]
+        if i == j:
+            blocks[block][..., i, i] = value
+        else:
+            blocks[block][..., i, j] = 0.5 * value
+            blocks[block][..., j, i] = 0.5 * value
+    return blocks | {"mass": arr[..., len(PARAMETERS)]}
 
 
 def _select(shells, mask: np.ndarray):

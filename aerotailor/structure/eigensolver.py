@@ -69,6 +69,30 @@ def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
     return lu.solve
 
 
+def factorize_indefinite(matrix: sp.spmatrix, source: str) -> Solver:
+    """A solver X ↦ A⁻¹ X for a nonsingular symmetric (indefinite) A: PARDISO's LDLᵀ with Bunch-Kaufman
+    pivots, SuperLU where PARDISO is absent."""
+    if pypardiso is not None:
+        upper = sp.triu(matrix, format="coo")
+        n = matrix.shape[0]  # PARDISO wants every diagonal entry stored, zero or not (a saddle point's)
+        upper = sp.csr_matrix((np.r_[upper.data, np.zeros(n)], (np.r_[upper.row, np.arange(n)],
+                                                                 np.r_[upper.col, np.arange(n)])), shape=(n, n))
+        upper.sort_indices()
+        solver = pypardiso.PyPardisoSolver(mtype=-2)
+        for key, value in ((1, 1), (2, 3), (21, 1)):
+            solver.set_iparm(key, value)
+        try:
+            solver.factorize(upper)
+        except PyPardisoError as exc:
+            raise EigenError(f"{source}: the symmetric system is singular ({exc})") from None
+        return lambda rhs: solver.solve(upper, np.asfortranarray(rhs))
+    try:
+        lu = spla.splu(sp.csc_matrix(matrix))
+    except RuntimeError as exc:
+        raise EigenError(f"{source}: the symmetric system is singular ({exc})") from None
+    return lu.solve
+
+
 class PencilFactor:
     """Factorisations of A = K − λM for a sequence of pencils (K, M) and shifts λ on one sparsity pattern
     (given once, covering every K and M to come), each with some DOFs pinned (their rows and columns

@@ -1,0 +1,71 @@
+"""DirectTrimComp: laminate stiffness and mass per area of each design zone, aircraft mass and CG → the
+elastic trim of every flight point on the whole structure (no modal truncation), with exact derivatives."""
+
+from __future__ import annotations
+
+import numpy as np
+import openmdao.api as om
+
+from aerotailor.aeroelastic.direct_trim import DirectTrim
+from aerotailor.errors import InputError
+from aerotailor.structure.design_modes import parameter_entries
+
+DESIGN_INPUTS = (("A", "A", "N/m"), ("B", "B", "N"), ("D", "D", "N*m"), ("transverse_shear", "H", "N/m"),
+                 ("mass_per_area", "mass", "kg/m**2"))
+
+
+class DirectTrimComp(om.ExplicitComponent):
+    """Wraps :class:`~aerotailor.aeroelastic.direct_trim.DirectTrim` (its flight points are fixed: the lattice
+    is built at their Mach numbers). Inputs per zone as LaminateComp gives them, ``mass`` (kg), ``x_cg`` (m);
+    outputs ``alpha``, ``elevator`` (rad) and ``displacements`` (n_points, n_o) of the output DOFs (m, the
+    spline DOFs first). Partials dense: every output depends on every zone."""
+
+    def initialize(self) -> None:
+        self.options.declare("direct", types=DirectTrim)
+
+    def setup(self) -> None:
+        direct: DirectTrim = self.options["direct"]
+        nz, n, n_o = direct.zoned.n_zones, len(direct.terms.speed), direct.output_rows.shape[0]
+        for name, _, units in DESIGN_INPUTS:
+            shape = {"A": (nz, 3, 3), "B": (nz, 3, 3), "D": (nz, 3, 3), "transverse_shear": (nz, 2, 2),
+                     "mass_per_area": (nz,)}[name]
+            self.add_input(name, shape=shape, units=units)
+        self.add_input("mass", units="kg")
+        self.add_input("x_cg", units="m")
+        self.add_output("alpha", shape=n, units="rad")
+        self.add_output("elevator", shape=n, units="rad", desc="trailing edge down positive")
+        self.add_output("displacements", shape=(n, n_o), units="m")
+        self._cache: tuple | None = None
+
+    def setup_partials(self) -> None:
+        self.declare_partials(["alpha", "elevator", "displacements"], "*")
+
+    def _solve(self, inputs):
+        key = b"".join(np.ascontiguousarray(inputs[name]).tobytes() for name in
+                       ("A", "B", "D", "transverse_shear", "mass_per_area", "mass", "x_cg"))
+        if self._cache is None or self._cache[0] != key:
+            direct: DirectTrim = self.options["direct"]
+            self._cache = (key, direct.solve(inputs["A"], inputs["B"], inputs["D"], inputs["transverse_shear"],
+                                             inputs["mass_per_area"], float(inputs["mass"][0]),
+                                             float(inputs["x_cg"][0])))
+        return self._cache[1]
+
+    def compute(self, inputs, outputs) -> None:
+        try:
+            solution = self._solve(inputs)
+        except InputError as exc:  # a singular trim (divergence), a singular structure: a failed case
+            raise om.AnalysisError(f"{self.pathname}: {exc}") from None
+        outputs["alpha"], outputs["elevator"] = solution.alpha, solution.elevator
+        outputs["displacements"] = solution.displacements
+
+    def compute_partials(self, inputs, partials) -> None:
+        direct: DirectTrim = self.options["direct"]
+        derivatives = direct.derivatives(self._solve(inputs), float(inputs["mass"][0]), float(inputs["x_cg"][0]))
+        entries = parameter_entries(derivatives["design"])  # (n_points, 2 + n_o, zones, ...)
+        n = len(direct.terms.speed)
+        for out, rows in (("alpha", slice(0, 1)), ("elevator", slice(1, 2)), ("displacements", slice(2, None))):
+            for name, block, _ in DESIGN_INPUTS:
+                value = entries[block][:, rows]
+                partials[out, name] = value.reshape(n * value.shape[1], -1)
+            for name in ("mass", "x_cg"):
+                partials[out, name] = derivatives[name][:, rows].reshape(-1, 1)

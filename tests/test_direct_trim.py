@@ -1,0 +1,137 @@
+"""The trim on the whole structure (DirectTrim, DirectTrimComp) against the modal trim with every mode of a
+small free-free composite plate, its design derivatives, and on the G18 against many modes."""
+
+import numpy as np
+import openmdao.api as om
+import pytest
+import scipy.linalg as la
+from fe_models import new_deck, plate_grid, plate_quads, write
+from openmdao.utils.assert_utils import assert_check_partials
+
+from aerotailor.aeroelastic.direct_trim import DirectTrim, FlightTerms
+from aerotailor.aeroelastic.trim import ModalAero, TrimError, trim_system
+from aerotailor.components.direct_trim_comp import DirectTrimComp
+from aerotailor.materials import Laminate, Ply
+from aerotailor.nastran.laminate_cards import add_laminate_cards
+from aerotailor.nastran.structure_reader import read_structure
+from aerotailor.structure.design_modes import ZonedModes
+
+RNG = np.random.default_rng(11)
+
+
+@pytest.fixture
+def plate(tmp_path, t300_5208: Ply):
+    """A free-free 0.6 x 0.5 m plate symmetric about y = 0 (two chordwise design zones, mirror-symmetric),
+    the z displacement of every grid as output DOFs (the first 20 as "spline" DOFs), two flight points of
+    made-up but trimmable aerodynamic terms, scaled so that q∞ F W is about 0.3 (far from divergence)."""
+    deck = new_deck()
+    laminate = Laminate(t300_5208, [0.25e-3] * 4, [10, 50, -40, 80])  # unbalanced: every A, B, D entry nonzero
+    add_laminate_cards(deck, laminate, pid=1, first_mid=1)
+    ids = plate_grid(deck, 6, 4, 0.6, 0.5, mapping=lambda x, y: (x, y - 0.25, 0.0))
+    plate_quads(deck, ids, 1)
+    structure = read_structure(write(deck, tmp_path / "plate.bdf"))
+    centres = structure.points.xyz[structure.shells.nodes].mean(axis=1)
+    zones = (centres[:, 0] > 0.3).astype(int)
+    outputs = structure.points.dof(ids.ravel(), [3] * ids.size)
+    zoned = ZonedModes(structure, zones, 2, outputs, n_modes=4, n_skip=3, symmetric=True)
+    n_a, n_points = 20, 2
+    design = {"A": np.array([laminate.A] * 2), "B": np.array([laminate.B] * 2), "D": np.array([laminate.D] * 2),
+              "H": np.array([laminate.transverse_shear] * 2), "mass": np.full(2, laminate.mass_per_area)}
+    basis = RNG.normal(size=(n_points, n_a, n_a))
+    work = basis @ np.swapaxes(basis, 1, 2)  # symmetric positive definite: real divergence eigenvalues
+    terms = FlightTerms(work, RNG.normal(size=(n_points, n_a, 7)), np.array([[6.0, 2.0, 0.6, 0.3]] * n_points),
+                        np.array([[-1.0, -3.0, -2.0, 0.1]] * n_points), np.array([30.0, 60.0]), np.full(2, 1.2),
+                        np.array([1.0, 3.0]), 0.2)
+    direct = DirectTrim(zoned, structure.points, n_a, terms, "plate.bdf")
+    mass = 0.3
+    terms.work *= 0.3 / _divergence_eigenvalues(direct, design, mass)[0]
+    # the elastic lift of a unit α (r_Lᵀ q F g_α) about a tenth of the rigid one, so that the made-up terms
+    # keep their elevator authority
+    f_aa = _flexibility(direct, design, mass)
+    q = 0.5 * 1.2 * 60.0**2
+    forces = terms.forces[1]
+    terms.forces *= np.sqrt(0.1 * 6.0 / (q * np.linalg.norm(f_aa, 2) * np.linalg.norm(forces[:, 4])
+                                         * np.linalg.norm(forces[:, 0])))
+    return direct, design, mass
+
+
+def _flexibility(direct: DirectTrim, design: dict, mass: float) -> np.ndarray:
+    """F_aa = S_a G S_aᵀ of the design (the trims themselves do not enter)."""
+    zoned = direct.zoned
+    k, m = zoned.matrices(zoned.parameters(design["A"], design["B"], design["D"], design["H"]), design["mass"])
+    bordered = direct._bordered(k, m).toarray()
+    rows = zoned.output_rows[:direct.n_a].toarray()
+    rhs = np.vstack([rows.T, np.zeros((direct.rigid.shape[1], direct.n_a))])
+    return rows @ np.linalg.solve(bordered, rhs)[:k.shape[0]]
+
+
+def _divergence_eigenvalues(direct: DirectTrim, design: dict, mass: float) -> np.ndarray:
+    """Eigenvalues of q∞ F_aa W at the faster point, descending (real: F and W symmetric positive definite)."""
+    f_aa = _flexibility(direct, design, mass)
+    q = 0.5 * direct.terms.density[1] * direct.terms.speed[1] ** 2
+    return np.sort(np.linalg.eigvals(q * f_aa @ direct.terms.work[1]).real)[::-1]
+
+
+def _modal_reference(direct: DirectTrim, design: dict, mass: float, x_cg: float):
+    """The modal trim of aerotailor.aeroelastic.trim with every elastic mode (dense eigen solution)."""
+    zoned, terms, n_a = direct.zoned, direct.terms, direct.n_a
+    k, m = zoned.matrices(zoned.parameters(design["A"], design["B"], design["D"], design["H"]), design["mass"])
+    k, m = k.toarray(), m.toarray()
+    sigma = -1.0
+    theta, vectors = la.eigh(m, k - sigma * m)  # M x = θ (K − σM) x: massless DOFs have θ = 0
+    keep = theta > 1e-12 * theta.max()
+    values = sigma + 1.0 / theta[keep]
+    vectors = vectors[:, keep] / np.sqrt(np.einsum("ij,ij->j", vectors[:, keep], m @ vectors[:, keep]))
+    order = np.argsort(values)[3:]  # the three rigid-body modes of the symmetric half left out
+    shapes = zoned.output_rows @ vectors[:, order]
+    results = []
+    for p in range(len(terms.speed)):
+        phi = shapes[:n_a]
+        columns = phi.T @ terms.forces[p]
+        aero = ModalAero(phi.T @ terms.work[p] @ phi, columns[:, :4], columns[:, 4], terms.lift_r[p],
+                         columns[:, 5] + x_cg * columns[:, 4], terms.moment_r[p] + x_cg * terms.lift_r[p])
+        # trim_system's matrix solved without trim()'s condition limit: with every mode Ω spans 10 decades
+        matrix, rhs = trim_system(values[order], aero, mass, terms.speed[p], terms.density[p], terms.nz[p],
+                                  terms.chord)
+        solution = np.linalg.solve(matrix, rhs)
+        results.append((solution[-2], solution[-1], shapes @ solution[:-2]))
+    return results
+
+
+def test_direct_trim_equals_the_modal_trim_with_every_mode(plate) -> None:
+    """G = Σ φφᵀ/ω² over all elastic modes: the bordered (inertia relief) solve and the complete modal basis
+    give the same α, elevator and displacements to 1e-9."""
+    direct, design, mass = plate
+    solution = direct.solve(*design.values(), mass, 0.31)
+    for p, (alpha, elevator, displacements) in enumerate(_modal_reference(direct, design, mass, 0.31)):
+        assert solution.alpha[p] == pytest.approx(alpha, rel=1e-9)
+        assert solution.elevator[p] == pytest.approx(elevator, rel=1e-9)
+        np.testing.assert_allclose(solution.displacements[p], displacements, rtol=0,
+                                   atol=1e-9 * np.abs(displacements).max())
+
+
+def test_direct_trim_comp_partials(plate) -> None:
+    """Every partial (each A, B, D, H entry and mass per area of both zones, mass, x_cg) against central
+    differences: the derivatives of the flexibility through the bordered system and the trim's own solve."""
+    direct, design, mass = plate
+    problem = om.Problem(reports=False)
+    problem.model.add_subsystem("trim", DirectTrimComp(direct=direct), promotes=["*"])
+    problem.setup()
+    for name, key in (("A", "A"), ("B", "B"), ("D", "D"), ("transverse_shear", "H"), ("mass_per_area", "mass")):
+        problem.set_val(name, design[key])
+    problem.set_val("mass", mass)
+    problem.set_val("x_cg", 0.31)
+    problem.run_model()
+    data = problem.check_partials(method="fd", form="central", step=1e-4, step_calc="rel_avg", out_stream=None)
+    assert_check_partials(data, atol=1e-8, rtol=1e-5)
+
+
+def test_beyond_divergence_is_an_error(plate) -> None:
+    """Past the first divergence (the largest eigenvalue of q∞ F W beyond 1, the next below) the trim is an
+    error naming the speed, not a number."""
+    direct, design, mass = plate
+    values = _divergence_eigenvalues(direct, design, mass)
+    assert values[1] < values[0] / 1.1
+    direct.terms.work *= 1.1 / values[0]
+    with pytest.raises(TrimError, match=r"216\.0 km/h.*beyond divergence"):
+        direct.solve(*design.values(), mass, 0.31)
