@@ -330,43 +330,62 @@ def _trim(args: argparse.Namespace) -> None:
     from aerotailor.aeroelastic.glider_sweep import (
         COLUMNS,
         deformed_translations,
+        direct_sweep,
         mode_convergence,
         parse_speeds,
         sweep,
     )
     from aerotailor.aeroelastic.glider_trim import build_trim_model
+    from aerotailor.aeroelastic.tailoring import FlightPoint, build_tailoring_data
     from aerotailor.post.files import save_figure, write_csv, write_json
     from aerotailor.post.trim_plots import deformation_figure, deformed_figure, trim_figure
     from aerotailor.post.vtk import write_vtk
+    from aerotailor.structure.results import grid_translations
 
     speeds = parse_speeds(args.speeds)
     if not np.isfinite(args.nz):
         raise InputError(f"--nz {args.nz}: the load factor must be finite")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    model = build_trim_model(args.config, args.mesh, out / "structure", args.mass_case or "reference", args.modes)
+    case = args.mass_case or "reference"
+    # the modal model: the frequencies, the mode-convergence table and --method modal
+    model = build_trim_model(args.config, args.mesh, out / "structure", case, args.modes)
     models = (args.only,) if args.only else ("elastic", "rigid")
-    result = sweep(model, speeds, args.nz, models)
+    if args.method == "direct":
+        points = [FlightPoint(v, args.nz) for v in speeds]
+        data = build_tailoring_data(args.config, args.mesh, out / "structure", points, zones=(), case=case,
+                                    progress=True)
+        result, solution = direct_sweep(data, models)
+    else:
+        result = sweep(model, speeds, args.nz, models)
     rows = [[r.get(c, "") for c in COLUMNS] + [r.get("error", "")] for r in result.rows]
     write_csv(out / "trim.csv", [*COLUMNS, "error"], rows)
     title = f"G18, mass case {model.glider.case} ({model.mass:.0f} kg, CG x {model.cg[0]:.3f} m), n_z = {args.nz:g}"
     save_figure(out / "trim.png", trim_figure({args.nz: result}, title))
     files = {"csv": "trim.csv", "trim_png": "trim.png"}
     elastic = [r for r in result.rows if r["model"] == "elastic" and "error" not in r]
-    data = {"glider": {"config": model.glider.config["source"], "mesh": args.mesh, "mass_case": model.glider.case,
-                       "mass_kg": model.mass, "cg_m": model.cg.tolist(), "mac_m": model.chord,
-                       "wing_area_m2": model.area},
-            "modes": {"n_elastic_symmetric": len(model.omega2), "frequencies_hz": model.frequencies_hz.tolist()},
-            "trim": {"nz": args.nz, "speeds_kmh": speeds.tolist(), "points": result.rows,
-                     "n_failed": sum("error" in r for r in result.rows),
-                     "units": "speed km/h, angles deg (elevator trailing edge down +, twist leading edge up +, "
-                              "tail boom bent down +), tip deflection mm relative to the fuselage, root bending "
-                              "N m (wing bent up +); sea-level ISA air, lattice at each speed's Mach number"}}
+    method = ("on the whole structure (mean-axis flexibility, no modal truncation; Nastran SOL 144's solution)"
+              if args.method == "direct" else f"on the first {len(model.omega2)} symmetric elastic modes")
+    data_out = {"glider": {"config": model.glider.config["source"], "mesh": args.mesh, "mass_case": model.glider.case,
+                           "mass_kg": model.mass, "cg_m": model.cg.tolist(), "mac_m": model.chord,
+                           "wing_area_m2": model.area},
+                "modes": {"n_elastic_symmetric": len(model.omega2), "frequencies_hz": model.frequencies_hz.tolist()},
+                "trim": {"method": args.method, "solution": method, "nz": args.nz, "speeds_kmh": speeds.tolist(),
+                         "points": result.rows, "n_failed": sum("error" in r for r in result.rows),
+                         "units": "speed km/h, angles deg (elevator trailing edge down +, twist leading edge up +, "
+                                  "tail boom bent down +), tip deflection mm relative to the fuselage, root bending "
+                                  "N m (wing bent up +); sea-level ISA air, lattice at each speed's Mach number"}}
     if elastic:
         save_figure(out / "deformation.png", deformation_figure({args.nz: result}, title))
         chosen = sorted({elastic[0]["speed_kmh"], elastic[-1]["speed_kmh"]})
-        translations = {f"{v:g} km/h": deformed_translations(model, result.eta[(v, "elastic")]) for v in chosen}
         structure = model.glider.model
+        if args.method == "direct":
+            index = {round(float(v), 9): p for p, v in enumerate(data.speed * 3.6)}
+            translations = {f"{v:g} km/h": grid_translations(
+                structure, data.direct.displacement_field(solution, index[round(v, 9)])[:, None])[:, :, 0]
+                for v in chosen}
+        else:
+            translations = {f"{v:g} km/h": deformed_translations(model, result.eta[(v, "elastic")]) for v in chosen}
         quads = structure.shells.nodes[~structure.shells.is_tria]
         trias = structure.shells.nodes[structure.shells.is_tria][:, :3]
         biggest = max(np.abs(t).max() for t in translations.values())
@@ -376,12 +395,17 @@ def _trim(args: argparse.Namespace) -> None:
         write_vtk(out / "deformed.vtk", structure.points.xyz, quads, trias, structure.beams.nodes,
                   {f"deformation_{k.replace(' ', '_').replace('/', '')}": v for k, v in translations.items()},
                   title=f"aerotailor G18 elastic trim deformation, n_z {args.nz:g} (m)")
-        data["convergence"] = {"speed_kmh": elastic[-1]["speed_kmh"],
-                               "rows": mode_convergence(model, elastic[-1]["speed_kmh"], args.nz)}
+        reference = elastic[-1]
+        data_out["convergence"] = {
+            "speed_kmh": reference["speed_kmh"], "rows": mode_convergence(model, reference["speed_kmh"], args.nz),
+            "note": "the modal trim with the first n symmetric elastic modes"
+                    + (f"; the whole-structure trim at this speed: tip {reference['tip_deflection_mm']:.1f} mm, "
+                       f"twist86 {reference['twist86_deg']:.3f} deg, alpha {reference['alpha_deg']:.3f} deg"
+                       if args.method == "direct" else "")}
         files |= {"deformation_png": "deformation.png", "deformed_png": "deformed.png", "vtk": "deformed.vtk"}
-    data["files"] = files
-    write_json(out / "results.json", data)
-    print(f"G18 trim, n_z = {args.nz:g}, {model.mass:.0f} kg, {len(model.omega2)} symmetric elastic modes "
+    data_out["files"] = files
+    write_json(out / "results.json", data_out)
+    print(f"G18 trim, n_z = {args.nz:g}, {model.mass:.0f} kg, {method} "
           "(speed km/h, α deg, elevator deg, tip mm, twist86 deg):")
     for r in result.rows:
         if "error" in r:
@@ -458,7 +482,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speeds", default="100:280:20", help="A:B:STEP in km/h (default 100:280:20)")
     p.add_argument("--only", choices=("rigid", "elastic"), help="trim only one model")
     p.add_argument("--mesh", choices=mesh_choices, default="coarse", help="structural mesh (default coarse)")
-    p.add_argument("--modes", type=int, default=20, help="symmetric elastic modes kept (default 20)")
+    p.add_argument("--method", choices=("direct", "modal"), default="direct",
+                   help="trim on the whole structure (default; no modal truncation) or on --modes elastic modes")
+    p.add_argument("--modes", type=int, default=20,
+                   help="symmetric elastic modes of the modal trim and of its convergence table (default 20)")
     p.set_defaults(run=_trim)
 
     p = add("material-test", "reduce 0°/90°/45° tension tests to E1, E2, nu12, nu21, G12 and a MAT8 card")

@@ -102,11 +102,11 @@ def test_glider_trim_sweep(tmp_path) -> None:
     """The G18 (coarse, reference mass case) trimmed by the command, level flight and an n_z = 4 pull-up:
 
     - rigid level flight at 145 km/h within ±0.5° of zero α and elevator (the incidences are designed so);
-    - the elastic glider needs more α than the rigid one by an amount that grows with speed (its wing
-      twists leading edge down under the camber's nose-down moment, q∞ times stronger at speed); below
-      about 120 km/h the lift ahead of the torsion axis twists it slightly the other way and the elastic α
-      is up to 0.05° lower;
-    - the tip deflects some hundreds of mm in the pull-up (about 1.2 m: the G18 wing is softer than the
+    - trimmed on the whole structure (the command's default): the elastic glider needs more α than the
+      rigid one by an amount that grows with speed (its wing twists leading edge down under the camber's
+      nose-down moment, q∞ times stronger at speed; 1.25° at 280 km/h); at low speed the lift ahead of the
+      torsion axis twists it the other way and the elastic α is lower (0.17° at 80 km/h seen);
+    - the tip deflects some hundreds of mm in the pull-up (about 1.3 m: the G18 wing is softer than the
       reference study's, 426-526 mm) and less at higher speed in both cases, where the washout and the
       elastic twist move the lift inboard (the study saw it grow; see the issue note);
     - the files of the command: trim.csv columns, results.json, the PNGs and the VTK."""
@@ -128,7 +128,7 @@ def test_glider_trim_sweep(tmp_path) -> None:
     at145 = speeds == 145
     assert abs(rigid_alpha[at145][0]) < 0.5 and abs(column(level, "rigid", "elevator_deg")[at145][0]) < 0.5
     extra = elastic_alpha - rigid_alpha
-    assert np.all(np.diff(extra) > 0) and extra[-1] > 0.2 and extra.min() > -0.1
+    assert np.all(np.diff(extra) > 0) and extra[0] < 0.0 and extra[-1] > 1.0
     assert np.all(column(level, "rigid", "tip_deflection_mm") == 0)
     pullup = list(csv.DictReader((tmp_path / "pullup" / "trim.csv").open()))
     tip = column(pullup, "elastic", "tip_deflection_mm")
@@ -136,8 +136,12 @@ def test_glider_trim_sweep(tmp_path) -> None:
     assert np.all(column(pullup, "elastic", "tailboom_deg") > 0)  # the boom bends down, as in the study
     data = json.loads((tmp_path / "pullup" / "results.json").read_text())
     assert data["trim"]["n_failed"] == 0 and data["glider"]["mass_kg"] == pytest.approx(525, rel=0.01)
+    assert data["trim"]["method"] == "direct"
+    # the modal trim's table: settled to 1 % from 16 to 20 modes, yet still off the whole-structure trim
     rows = data["convergence"]["rows"]
     last, before = rows[-1]["tip_deflection_mm"], rows[-2]["tip_deflection_mm"]
-    assert abs(last - before) < 0.01 * abs(last)  # converged in the number of modes
+    assert abs(last - before) < 0.01 * abs(last)
+    direct = [r for r in data["trim"]["points"] if r["model"] == "elastic"][-1]
+    assert abs(last - direct["tip_deflection_mm"]) > 0.02 * abs(direct["tip_deflection_mm"])
     for name in ("trim.png", "deformation.png", "deformed.png", "deformed.vtk"):
         assert (tmp_path / "pullup" / name).stat().st_size > 1000

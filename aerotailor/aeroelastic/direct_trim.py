@@ -64,7 +64,8 @@ class DirectSolution:
     mass: sp.csr_matrix
     solve: object  # A⁻¹
     flexibility_states: np.ndarray  # [u; λ] of X = A⁻¹ [S_oᵀ; 0], (n + 3, n_o)
-    systems: list  # per point: LU of the trim system, the load h per q∞, q∞, q̂
+    systems: list  # per point: LU of the trim system, the load h per q∞, q∞, q̂ (None where it failed)
+    errors: list  # per point None, or why it could not be trimmed (with ``tolerate``)
 
 
 class DirectTrim:
@@ -86,7 +87,9 @@ class DirectTrim:
         mr = sp.csr_matrix(m @ self.rigid)
         return sp.bmat([[k, mr], [mr.T, None]], format="csr")
 
-    def solve(self, a, b, d, h, mass_per_area, mass: float, x_cg: float) -> DirectSolution:
+    def solve(self, a, b, d, h, mass_per_area, mass: float, x_cg: float, tolerate: bool = False) -> DirectSolution:
+        """Every flight point; a point beyond divergence is a TrimError, or with ``tolerate`` NaN and its
+        message in ``errors`` (a sweep goes on)."""
         zoned, terms, n_a = self.zoned, self.terms, self.n_a
         k, m = zoned.matrices(zoned.parameters(a, b, d, h), mass_per_area)
         solve = factorize_indefinite(self._bordered(k, m), "the free aircraft's flexibility (mean axes)")
@@ -95,15 +98,34 @@ class DirectTrim:
         rhs[:n] = self.output_rows.T.toarray()
         states = np.asarray(solve(rhs))
         flexibility = self.output_rows @ states[:n]  # F_oo = S_o G S_oᵀ
-        alpha, elevator, displacements, systems = [], [], [], []
+        alpha, elevator, displacements, systems, errors = [], [], [], [], []
         for p in range(len(terms.speed)):
-            x, system = self._trim_point(p, flexibility, mass, x_cg)
+            try:
+                x, system = self._trim_point(p, flexibility, mass, x_cg)
+            except TrimError as exc:
+                if not tolerate:
+                    raise
+                alpha.append(np.nan)
+                elevator.append(np.nan)
+                displacements.append(np.full(flexibility.shape[0], np.nan))
+                systems.append(None)
+                errors.append(str(exc))
+                continue
             alpha.append(x[n_a])
             elevator.append(x[n_a + 1])
             displacements.append(system[2] * flexibility[:, :n_a] @ system[1])
             systems.append(system)
+            errors.append(None)
         return DirectSolution(np.array(alpha), np.array(elevator), np.array(displacements), k, m, solve, states,
-                              systems)
+                              systems, errors)
+
+    def displacement_field(self, solution: DirectSolution, p: int) -> np.ndarray:
+        """Every DOF's displacement (the model's, through the free set) at flight point ``p``: u = G S_aᵀ q∞ h."""
+        _, load, q, _, _ = solution.systems[p]
+        n = solution.stiffness.shape[0]
+        rhs = np.zeros(n + self.rigid.shape[1])
+        rhs[:n] = self.output_rows[:self.n_a].T @ (q * load)
+        return self.zoned.transform @ np.asarray(solution.solve(rhs[:, None]))[:n, 0]
 
     def _trim_point(self, p: int, flexibility: np.ndarray, mass: float, x_cg: float):
         terms, n_a = self.terms, self.n_a

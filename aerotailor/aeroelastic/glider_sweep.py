@@ -8,6 +8,7 @@ import numpy as np
 from tqdm import tqdm
 
 from aerotailor.aeroelastic.glider_trim import DENSITY, SPEED_OF_SOUND, GliderTrimModel
+from aerotailor.aeroelastic.tailoring import TailoringData
 from aerotailor.aeroelastic.trim import G, ModalAero, TrimError, pitch_rate_hat, trim
 from aerotailor.errors import InputError
 
@@ -75,6 +76,50 @@ def sweep(model: GliderTrimModel, speeds_kmh: np.ndarray, n_z: float, models: tu
             result.rows.append(row)
             result.eta[(float(kmh), kind)] = eta
     return result
+
+
+def direct_sweep(data: TailoringData, models: tuple[str, ...] = ("elastic", "rigid")) -> tuple[SweepResult, object]:
+    """The trim of every flight point of ``data`` (built without design zones: the glider as it is) on the
+    whole structure (:mod:`~aerotailor.aeroelastic.direct_trim`), no modal truncation; rows as
+    :func:`sweep`'s. Returns the rows and the solution (for the deformed shapes)."""
+    result = SweepResult()
+    empty = np.zeros((0, 3, 3))
+    x_cg = float(data.moment0 / data.mass0)
+    solution = None
+    if "elastic" in models:
+        solution = data.direct.solve(empty, empty, empty, np.zeros((0, 2, 2)), np.zeros(0), float(data.mass0), x_cg,
+                                     tolerate=True)
+    for p, (speed, n_z) in enumerate(zip(data.speed, data.nz, strict=True)):
+        q = 0.5 * data.density[p] * speed**2
+        q_hat = pitch_rate_hat(speed, n_z, data.chord)
+        for kind in models:
+            row = {"speed_kmh": float(speed * 3.6), "nz": float(n_z), "model": kind}
+            if kind == "elastic":
+                if solution.errors[p] is not None:
+                    result.rows.append(row | {"error": solution.errors[p]})
+                    continue
+                alpha, elevator = solution.alpha[p], solution.elevator[p]
+                shape = solution.displacements[p]
+                condition = float(np.linalg.cond(solution.systems[p][4]))
+            else:
+                aero = ModalAero(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros(0), data.lift_r[p], np.zeros(0),
+                                 data.moment_r[p] + x_cg * data.lift_r[p])
+                try:
+                    point = trim(np.zeros(0), aero, float(data.mass0), speed, data.density[p], n_z, data.chord, False)
+                except TrimError as exc:
+                    result.rows.append(row | {"error": str(exc)})
+                    continue
+                alpha, elevator, condition = point.alpha, point.elevator, point.condition
+                shape = np.zeros(data.n_spline + data.output_matrix.shape[1])
+            tip, twist86, tailboom = data.output_matrix[:3] @ shape[data.n_spline:]
+            rigid_inputs = np.array([alpha, q_hat, elevator, 1.0])
+            bending = q * (data.rigid_forces[p, :, 6] @ shape[:data.n_spline] + data.bending_r[p] @ rigid_inputs) \
+                - n_z * G * data.wing_mass_moment0
+            result.rows.append(row | {"alpha_deg": np.degrees(alpha), "elevator_deg": np.degrees(elevator),
+                                      "tip_deflection_mm": 1000 * tip, "twist86_deg": np.degrees(twist86),
+                                      "tailboom_deg": np.degrees(tailboom), "root_bending_Nm": float(bending),
+                                      "condition": condition})
+    return result, solution
 
 
 def _truncate(aero: ModalAero, n: int) -> ModalAero:

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg as la
+from tqdm import tqdm
 
 from aerotailor.aero.derivatives import normalwash_alpha, normalwash_pitch_rate
 from aerotailor.aero.gaf import force_points
@@ -41,7 +42,7 @@ from aerotailor.nastran.laminate_cards import laminate_from_pcomp
 from aerotailor.nastran.structure_reader import load_bdf
 from aerotailor.structure.assembly import mass_matrix
 from aerotailor.structure.design_modes import ZonedModes
-from aerotailor.structure.glider_model import build_glider
+from aerotailor.structure.glider_model import Glider, build_glider
 from aerotailor.structure.mass_properties import mass_properties
 
 DESIGN_ZONES = ("wing_skin_1", "wing_skin_2", "wing_skin_3")
@@ -82,14 +83,18 @@ class TailoringData:
     zone_x: np.ndarray  # area centroid x per zone (m)
     mass_per_area0: np.ndarray  # baseline laminate mass per area per zone
     direct: DirectTrim | None = None  # the same trim on the whole structure (no modal truncation)
+    glider: Glider | None = None  # the glider it was built from
 
 
 def build_tailoring_data(config_path, density: str, out: str | Path, points: list[FlightPoint],
                          n_modes: int = 12, zones: tuple[str, ...] = DESIGN_ZONES,
-                         twist_stations: tuple[float, ...] = TWIST_STATIONS, tolerance: float = 1e-10) -> TailoringData:
+                         twist_stations: tuple[float, ...] = TWIST_STATIONS, tolerance: float = 1e-10,
+                         case: str = "reference", progress: bool = False) -> TailoringData:
     """Everything geometric of the tailoring model, once; ``tolerance``: the eigen solver's residual, tight
-    so that finite differences of the outputs (and the optimiser's line searches) see smooth functions."""
-    glider = build_glider(config_path, density, out, lock_hinges=True)
+    so that finite differences of the outputs (and the optimiser's line searches) see smooth functions;
+    ``case`` the mass case, ``progress`` a bar over the flight points (an AIC each). No ``zones``: the glider
+    as it is, for its trim (``direct``)."""
+    glider = build_glider(config_path, density, out, case, lock_hinges=True)
     model = glider.model
     names = glider.mesh.mesh.shell_arrays()[2]
     unknown = sorted(set(zones) - set(names))
@@ -124,7 +129,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
                                lattice.area * (points_xyz[:, 2] * lattice.normal[:, 0]
                                                - points_xyz[:, 0] * lattice.normal[:, 2]),
                                lattice.area * root_bending_arms(lattice, groups, root_y)])
-    for point in points:
+    for point in tqdm(points, desc="aerodynamics", unit="point", disable=not progress):
         speed = point.speed_kmh / 3.6
         factor = la.lu_factor(aic(lattice, speed / SPEED_OF_SOUND))  # A_jj once per Mach number
         inputs = np.column_stack([normalwash_alpha(lattice), normalwash_pitch_rate(lattice, properties.cg, chord),
@@ -151,6 +156,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     terms = FlightTerms(data.work, data.rigid_forces, data.lift_r, data.moment_r, data.speed, data.density, data.nz,
                         float(chord))
     data.direct = DirectTrim(zoned, model.points, len(spline_dofs), terms, str(glider.deck))
+    data.glider = glider
     return data
 
 
