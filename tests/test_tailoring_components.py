@@ -5,6 +5,7 @@ import numpy as np
 import openmdao.api as om
 from openmdao.utils.assert_utils import assert_check_partials
 
+from aerotailor.components.deflection_comp import DeflectionComp
 from aerotailor.components.deformation_comp import DeformationComp
 from aerotailor.components.mass_comp import MassComp
 from aerotailor.components.modal_aero_comp import ModalAeroComp
@@ -35,6 +36,23 @@ def test_deformation_comp_partials() -> None:
     """Tip deflection, twist at 86 %, tail boom and the twist at two stations."""
     comp = DeformationComp(matrix=RNG.normal(size=(5, 4)), first_row=N_SPLINE, n_points=N_POINTS, n_modes=N_MODES)
     _check(comp, {"mode_shapes": RNG.normal(size=(N_SPLINE + 4, N_MODES)), "eta": RNG.normal(size=(N_POINTS, N_MODES))})
+
+
+def test_deflection_comp_partials_and_values() -> None:
+    """The whole-structure trim's deformation outputs: C times the output grids' displacements."""
+    matrix = RNG.normal(size=(5, 4))
+    comp = DeflectionComp(matrix=matrix, first_row=N_SPLINE, n_points=N_POINTS)
+    displacements = RNG.normal(size=(N_POINTS, N_SPLINE + 4))
+    _check(comp, {"displacements": displacements})
+    problem = om.Problem(reports=False)
+    problem.model.add_subsystem("c", DeflectionComp(matrix=matrix, first_row=N_SPLINE, n_points=N_POINTS),
+                                promotes=["*"])
+    problem.setup()
+    problem.set_val("displacements", displacements)
+    problem.run_model()
+    expected = displacements[:, N_SPLINE:] @ matrix.T
+    np.testing.assert_allclose(problem.get_val("tip_deflection"), expected[:, 0], rtol=1e-14)
+    np.testing.assert_allclose(problem.get_val("twist"), expected[:, 3:], rtol=1e-14)
 
 
 def test_mass_comp_partials() -> None:
