@@ -54,6 +54,18 @@ class FlightTerms:
 
 
 @dataclass
+class PointSystem:
+    """One flight point's trim system: the LU of its matrix, the aerodynamic load h per q∞ at the spline
+    DOFs, q∞, q̂ and the matrix's condition number (1-norm estimate)."""
+
+    factor: tuple
+    load: np.ndarray
+    q: float
+    q_hat: float
+    condition: float
+
+
+@dataclass
 class DirectSolution:
     """Per flight point α, δ (rad) and the displacements u_o (m) of the output DOFs; what the derivatives need."""
 
@@ -64,7 +76,8 @@ class DirectSolution:
     mass: sp.csr_matrix
     solve: object  # A⁻¹
     flexibility_states: np.ndarray  # [u; λ] of X = A⁻¹ [S_oᵀ; 0], (n + 3, n_o)
-    systems: list  # per point: LU of the trim system, the load h per q∞, q∞, q̂ (None where it failed)
+    flexibility: np.ndarray  # F_oo = S_o G S_oᵀ
+    systems: list[PointSystem | None]  # None where the point failed
     errors: list  # per point None, or why it could not be trimmed (with ``tolerate``)
 
 
@@ -113,18 +126,18 @@ class DirectTrim:
                 continue
             alpha.append(x[n_a])
             elevator.append(x[n_a + 1])
-            displacements.append(system[2] * flexibility[:, :n_a] @ system[1])
+            displacements.append(system.q * flexibility[:, :n_a] @ system.load)
             systems.append(system)
             errors.append(None)
         return DirectSolution(np.array(alpha), np.array(elevator), np.array(displacements), k, m, solve, states,
-                              systems, errors)
+                              flexibility, systems, errors)
 
     def displacement_field(self, solution: DirectSolution, p: int) -> np.ndarray:
         """Every DOF's displacement (the model's, through the free set) at flight point ``p``: u = G S_aᵀ q∞ h."""
-        _, load, q, _, _ = solution.systems[p]
+        system = solution.systems[p]
         n = solution.stiffness.shape[0]
         rhs = np.zeros(n + self.rigid.shape[1])
-        rhs[:n] = self.output_rows[:self.n_a].T @ (q * load)
+        rhs[:n] = self.output_rows[:self.n_a].T @ (system.q * system.load)
         return self.zoned.transform @ np.asarray(solution.solve(rhs[:, None]))[:n, 0]
 
     def _trim_point(self, p: int, flexibility: np.ndarray, mass: float, x_cg: float):
@@ -157,7 +170,7 @@ class DirectTrim:
                             f"the trim system has changed sign; condition number {condition:.3g})")
         x = la.lu_solve(factor, rhs)
         load = work @ x[:n_a] + g[:, 0] * x[n_a] + g[:, 1] * q_hat + g[:, 2] * x[n_a + 1] + g[:, 3]
-        return x, (factor, load, q, q_hat, matrix)
+        return x, PointSystem(factor, load, q, q_hat, condition)
 
     def derivatives(self, solution: DirectSolution, mass: float, x_cg: float) -> dict[str, np.ndarray]:
         """d(α, δ, u_o)/d(zone parameters, zone mass per area, mass, x_cg) per flight point: arrays
@@ -166,11 +179,12 @@ class DirectTrim:
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
         n = solution.stiffness.shape[0]
         n_o = self.output_rows.shape[0]
-        flexibility = self.output_rows @ solution.flexibility_states[:n]
+        flexibility = solution.flexibility
         d_design = np.zeros((len(terms.speed), 2 + n_o, nz_, n_par + 1))
         d_mass = np.zeros((len(terms.speed), 2 + n_o))
         d_xcg = np.zeros((len(terms.speed), 2 + n_o))
-        for p, (factor, load, q, _, _) in enumerate(solution.systems):
+        for p, system in enumerate(solution.systems):
+            factor, load, q = system.factor, system.load, system.q
             state = solution.flexibility_states[:, :n_a] @ load  # [u; λ] of the load ℓ = S_aᵀ h
             u, lam = state[:n], state[n:]
             columns = []  # dA_p [u; λ] for every parameter

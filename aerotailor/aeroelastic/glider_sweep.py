@@ -100,7 +100,7 @@ def direct_sweep(data: TailoringData, models: tuple[str, ...] = ("elastic", "rig
                     continue
                 alpha, elevator = solution.alpha[p], solution.elevator[p]
                 shape = solution.displacements[p]
-                condition = float(np.linalg.cond(solution.systems[p][4]))
+                condition = solution.systems[p].condition
             else:
                 aero = ModalAero(np.zeros((0, 0)), np.zeros((0, 4)), np.zeros(0), data.lift_r[p], np.zeros(0),
                                  data.moment_r[p] + x_cg * data.lift_r[p])
