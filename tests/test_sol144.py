@@ -48,9 +48,13 @@ def test_ha200ad_against_nastran(validation_dir, tmp_path, capsys) -> None:
 def test_deck_that_cannot_be_trimmed_is_named(validation_dir, tmp_path, capsys) -> None:
     """FREEDLM (full aircraft): 12 shells whose MCID x axis is normal to them (no material angle) and SPLINE4
     cards with the finite plate spline (METH = FPS), neither supported: every subcase fails with the reason
-    recorded in results.json, and the command ends with one line naming it, exit status 1."""
+    recorded in results.json, and the command ends with one line naming it, exit status 1; the modes of its
+    structure alone stop at the MCID, named."""
     deck = validation_dir / "sol144_freedlm_full_aircraft" / "freedlm_msc.bdf"
     assert main(["solve", str(deck), "--out", str(tmp_path)]) == 1
     error = capsys.readouterr().err
-    assert "no subcase could be trimmed" in error and "MCID system is normal to the element" in error
+    # the splines are read before the structure is assembled: the SPLINE4 is the reason named
+    assert "no subcase could be trimmed" in error and "SPLINE4 2: METH = FPS is not supported" in error
     assert json.loads((tmp_path / "results.json").read_text())["trim"]["n_failed"] == 2
+    assert main(["modes", "--bdf", str(deck), "--out", str(tmp_path / "modes")]) == 1  # the structure alone
+    assert "the x axis of its MCID system is normal to the element (12 such elements)" in capsys.readouterr().err

@@ -1,8 +1,11 @@
 """Nastran SOL 144 static aeroelastic trim (and SOL 200 ANALYSIS = SAERO subcases) of a deck's free
 aircraft, longitudinal and xz-symmetric (or asymmetric) subcases:
 
-- the structure's free-free modes (all of them up to 2 500 DOF, else the lowest 120) with as many zero
-  modes as SUPORT DOFs; the elastic ones in the modal trim of :mod:`aerotailor.aeroelastic.trim`
+- the structure's free-free modes with as many zero modes as SUPORT DOFs: all of them up to 2 500 DOF,
+  else the zero modes and the Ritz vectors of the flexibility at the spline DOFs
+  (:mod:`aerotailor.structure.load_ritz`), a basis in which the static response to any aerodynamic load
+  is exact (Nastran's SOL 144 solves on the whole structure too; the lowest 120 eigenmodes used before
+  missed a third of the local flexibility at some BWB spline grids); the elastic ones in the modal trim
   (inertia relief by mass orthogonality: Nastran's "elastic unrestrained" aircraft);
 - the vortex lattice at the subcase's Mach number (Nastran's doublet lattice at k = 0), SPLINE1/2/4;
 - trim variables from AESTAT (ANGLEA, PITCH, URDD3, URDD5) and AESURF (through AELIST and the hinge
@@ -33,13 +36,14 @@ from aerotailor.nastran.aero_reader import (
     symmetric_part,
 )
 from aerotailor.nastran.structure_reader import case_value, read_structure
+from aerotailor.structure.load_ritz import load_ritz_modes
 from aerotailor.structure.mass_properties import rigid_body_modes
 from aerotailor.structure.modes import DENSE_LIMIT, normal_modes
 
 LONGITUDINAL = ("ANGLEA", "PITCH")  # aerodynamic rigid-body variables of symmetric flow
 LATERAL = ("SIDES", "YAW", "ROLL")  # and of antisymmetric flow
 ACCELERATIONS = ("URDD1", "URDD2", "URDD3", "URDD4", "URDD5", "URDD6")
-LARGE_MODEL_MODES = 120
+ZERO_MODE_SEARCH = 12  # modes solved on a large model to find its zero modes (as many as the SUPORT)
 
 
 def trim_subcases(path: str | Path, deck) -> dict:
@@ -55,13 +59,17 @@ def trim_subcases(path: str | Path, deck) -> dict:
             spc = (case_value(deck, "SPC", subcase_id), case_value(deck, "MPC", subcase_id))
             if spc not in structures:
                 structure = read_structure(path, deck, subcase_id)
+                if splines is None:
+                    splines = read_splines(path, deck, lattice, structure)
                 n_dof = structure.points.n_dof
-                modes = normal_modes(structure, n_dof if n_dof <= DENSE_LIMIT else LARGE_MODEL_MODES,
-                                     ground_free_grids=True)
+                if n_dof <= DENSE_LIMIT:  # every mode: the modal trim is exact
+                    modes = normal_modes(structure, n_dof, ground_free_grids=True)
+                else:  # the zero modes, then the exact basis of the static responses to spline loads
+                    modes = normal_modes(structure, ZERO_MODE_SEARCH, ground_free_grids=True)
+                    load_dofs = np.unique(np.concatenate([splines[0].tocsc().indices, splines[1].tocsc().indices]))
+                    modes = load_ritz_modes(modes, load_dofs, str(path))
                 structures[spc] = (structure, modes)
             structure, modes = structures[spc]
-            if splines is None:
-                splines = read_splines(path, deck, lattice, structure)
             results[subcase_id] = _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id)
         except InputError as exc:
             results[subcase_id] = {"error": str(exc)}

@@ -1,0 +1,37 @@
+"""The Ritz vectors of the flexibility at the load DOFs (the SOL 144 basis of large decks): the static
+response to loads on those DOFs in that basis equals the response with every mode."""
+
+import numpy as np
+from fe_models import new_deck, plate_grid, plate_quads, write
+
+from aerotailor.materials import Laminate, Ply
+from aerotailor.nastran.laminate_cards import add_laminate_cards
+from aerotailor.nastran.structure_reader import read_structure
+from aerotailor.structure.load_ritz import load_ritz_modes
+from aerotailor.structure.modes import normal_modes
+
+
+def test_static_response_in_the_ritz_basis_is_exact(tmp_path, t300_5208: Ply) -> None:
+    """A free-free composite plate (6 zero modes): loads on the z DOFs of 8 grids, the mean-axis response
+    Σ ψψᵀ/μ f over the Ritz vectors against Σ φφᵀ/ω² f over all elastic modes (dense): equal to 1e-9, with
+    the ten lowest eigenmodes 10 % off (local flexibility under concentrated loads)."""
+    deck = new_deck()
+    add_laminate_cards(deck, Laminate(t300_5208, [0.25e-3] * 4, [10, 50, -40, 80]), pid=1, first_mid=1)
+    ids = plate_grid(deck, 8, 6, 0.8, 0.6)
+    plate_quads(deck, ids, 1)
+    structure = read_structure(write(deck, tmp_path / "plate.bdf"))
+    every = normal_modes(structure, structure.points.n_dof)
+    loaded = structure.points.dof(ids[1::2, 1::3].ravel(), [3] * ids[1::2, 1::3].size)
+    ritz = load_ritz_modes(normal_modes(structure, 12), loaded, "plate.bdf")
+    assert ritz.n_zero == every.n_zero == 6 and ritz.shapes.shape[1] == 6 + len(loaded)
+    np.testing.assert_allclose(ritz.shapes.T @ ritz.mass @ ritz.shapes, np.eye(ritz.shapes.shape[1]), atol=1e-9)
+    load = np.zeros(structure.points.n_dof)
+    load[loaded] = np.random.default_rng(3).normal(size=len(loaded))
+
+    def response(modes, count=None):
+        shapes = modes.shapes[:, modes.n_zero:count]
+        return shapes @ ((shapes.T @ load) / modes.eigenvalues[modes.n_zero:count])
+
+    exact = response(every)
+    np.testing.assert_allclose(response(ritz), exact, atol=1e-9 * np.abs(exact).max())
+    assert np.abs(response(every, 16) - exact).max() > 0.1 * np.abs(exact).max()
