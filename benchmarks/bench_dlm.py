@@ -1,7 +1,8 @@
 """Benchmark: unsteady doublet-lattice A_jj(k) of the same lattices, aerotailor beside PanelAero
 (VLM.calc_Ajj + DLM.calc_Ajj, as PanelAero's calc_Qjj adds them): wall time and peak memory, each run in
 a fresh process; peak memory is the growth of the resident set during the AIC: the peak (VmHWM) is
-reset just before it (Linux /proc/self/clear_refs), so imports and the lattice do not count.
+reset just before it (Linux /proc/self/clear_refs), so imports, the lattice and the loading of aerotailor's
+compiled kernel (numba, cached after its first compilation; a warm-up call on 8 boxes) do not count.
 
 Run: python benchmarks/bench_dlm.py [--boxes 500 2000 4000] [--method parabolic quartic]; one JSON line
 per size and method (Mach 0.5, k = 0.3 on c_ref = 1: PanelAero's ω/U = 0.6); times are the best of three
@@ -21,6 +22,7 @@ from benchmarks.bench_vlm import wing
 lattice = wing({boxes})
 if {tool!r} == "aerotailor":
     from aerotailor.aero.dlm import dlm_aic
+    dlm_aic(wing(8), 0.5, 0.3, 1.0, method={method!r})  # numba's compiled kernel loaded, as an import
 else:
     from panelaero import DLM, VLM
 def status(key):  # kB in /proc/self/status

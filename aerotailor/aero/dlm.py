@@ -31,6 +31,7 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from aerotailor.aero.lattice import Lattice
@@ -63,33 +64,43 @@ METHODS = {"parabolic": (np.array([-1.0, 0.0, 1.0]), LASCHKA),
            "quartic": (np.array([-1.0, -0.5, 0.0, 0.5, 1.0]), DESMARAIS)}
 
 
-def _fit_sums(u: np.ndarray | None, k1: np.ndarray, fit: ExponentialFit) -> tuple[np.ndarray, ...]:
+@numba.njit(nogil=True, cache=True)
+def _fit_sums_at(u: float, k1: float, a, p, geometric: bool) -> tuple:  # pragma: no cover - compiled
     """S0 = Σ w_n, S1 = Σ p_n w_n, T1 = Σ (p_n² − k1²) w_n / (p_n² + k1²) = S0 − 2 k1² Σ w_n / (p_n² + k1²),
-    T2 = Σ p_n w_n / (p_n² + k1²) with w_n = a_n e^{−p_n u} / (p_n² + k1²); u = None means u = 0, where
-    S1 and T2 are not formed. In place, on preallocated buffers (the loop is memory-bound)."""
+    T2 = Σ p_n w_n / (p_n² + k1²) with w_n = a_n e^{−p_n u} / (p_n² + k1²), at one point; e^{−p_n u} by the
+    recurrence e^{−p_1 u} times (or, for a geometric fit, squared) the one before."""
     k2 = k1 * k1
-    s0, s1, u0, t2 = (np.zeros_like(k1) for _ in range(4))
-    inverse, weight = np.empty_like(k1), np.empty_like(k1)
-    step = None if u is None else np.exp(-fit.p[0] * u)
-    decay = None if u is None else step.copy()
-    for n, (a, p) in enumerate(zip(fit.a, fit.p, strict=True)):
-        np.add(k2, p * p, out=inverse)
-        np.reciprocal(inverse, out=inverse)
-        if u is None:
-            np.multiply(inverse, a, out=weight)
-        else:
-            if n:
-                np.multiply(decay, decay if fit.geometric else step, out=decay)
-            np.multiply(decay, a, out=weight)
-            weight *= inverse
-            s1 += p * weight
+    s0 = s1 = u0 = t2 = 0.0
+    step = math.exp(-p[0] * u)
+    decay = step
+    for n in range(a.size):
+        if n:
+            decay = decay * decay if geometric else decay * step
+        inverse = 1.0 / (k2 + p[n] * p[n])
+        weight = a[n] * decay * inverse
+        s1 += p[n] * weight
         s0 += weight
         weight *= inverse
         u0 += weight
-        if u is not None:
-            t2 += p * weight
-    u0 *= 2.0 * k2
-    return s0, s1, s0 - u0, t2
+        t2 += p[n] * weight
+    return s0, s1, s0 - 2.0 * k2 * u0, t2
+
+
+@numba.njit(nogil=True, cache=True)
+def _brackets_at(u: float, k1: float, a, p, geometric: bool) -> tuple:  # pragma: no cover - compiled
+    """:func:`integral_brackets` at one point."""
+    s0, s1, t1, t2 = _fit_sums_at(u, k1, a, p, geometric)  # I0 = S1 − ik1 S0, J0 = u I0 + T1 − 2ik1 T2
+    k2 = k1 * k1
+    root = math.sqrt(1.0 + u * u)
+    g = 1.0 - u / root
+    return (g - k2 * s0, -k1 * s1, 2.0 * g - u / root**3 + k2 * (u * s1 - s0 + t1),
+            k1 * (u * g - s1) - k2 * k1 * (u * s0 + 2.0 * t2))
+
+
+@numba.njit(nogil=True, cache=True)
+def _brackets_loop(u, k1, a, p, geometric, out) -> None:  # pragma: no cover - compiled
+    for i in range(u.size):
+        out[0, i], out[1, i], out[2, i], out[3, i] = _brackets_at(u[i], k1[i], a, p, geometric)
 
 
 def integral_brackets(u: np.ndarray, k1: np.ndarray, fit: ExponentialFit) -> tuple[np.ndarray, ...]:
@@ -101,67 +112,84 @@ def integral_brackets(u: np.ndarray, k1: np.ndarray, fit: ExponentialFit) -> tup
 
     g = 1 − u/√(1+u²), I0 = Σ a_n e^{−p_n u} / (p_n + ik1), J0 = Σ a_n e^{−p_n u} [u/(p_n + ik1) + 1/(p_n + ik1)²]
     (integration by parts, with 3 (1+s²)^{−5/2} = 2 (1+s²)^{−3/2} + d/ds[s (1+s²)^{−3/2}])."""
-    s0, s1, t1, t2 = _fit_sums(u, k1, fit)  # I0 = S1 − ik1 S0, J0 = u I0 + T1 − 2ik1 T2
-    k2 = k1 * k1
-    root = np.sqrt(1.0 + u * u)
-    g = 1.0 - u / root
-    return (g - k2 * s0, -k1 * s1, 2.0 * g - u / root**3 + k2 * (u * s1 - s0 + t1),
-            k1 * (u * g - s1) - k2 * k1 * (u * s0 + 2.0 * t2))
+    u, k1 = np.broadcast_arrays(np.asarray(u, float), np.asarray(k1, float))
+    out = np.empty((4, u.size))
+    _brackets_loop(np.ascontiguousarray(u).ravel(), np.ascontiguousarray(k1).ravel(), fit.a, fit.p, fit.geometric,
+                   out)
+    return tuple(part.reshape(u.shape) for part in out)
 
 
-def _origin_real(k1: np.ndarray, fit: ExponentialFit) -> tuple[np.ndarray, np.ndarray]:
-    """Re I1(0) and Re 3 I2(0)."""
-    s0, _, t1, _ = _fit_sums(None, k1, fit)
-    k2 = k1 * k1
-    return 1.0 - k2 * s0, 2.0 + k2 * (t1 - s0)
-
-
-def _kernel_parts(x: np.ndarray, y: np.ndarray, z: np.ndarray, cos_rs: np.ndarray, sin_rs: np.ndarray,
-                  omega_u: float, mach: float, fit: ExponentialFit, length: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Real and imaginary parts of P1 and P2 (see :func:`incremental_kernel`), in real arithmetic."""
+@numba.njit(nogil=True, cache=True)
+def _kernel_at(xi, yi, zi, cos_rs, sin_rs, length, omega_u, mach, a, p, geometric) -> tuple:  # pragma: no cover
+    """The parts of :func:`_kernel_parts` at one point (compiled: numpy would make some forty passes)."""
     beta2 = 1.0 - mach * mach
-    r2 = y * y + z * z
-    on_line = r2 < (1e-9 * length) ** 2
-    r2 = np.where(on_line, length * length, r2)
-    r = np.sqrt(r2)
-    big_r = np.sqrt(x * x + beta2 * r2)
+    r2 = yi * yi + zi * zi
+    if r2 < (1e-9 * length) ** 2:  # on the doublet line: K1 → −2, K2 → 4 downstream and 0 upstream, T2* = 0
+        if xi > 0:
+            wx = omega_u * xi
+            return -2.0 * (math.cos(wx) - 1.0) * cos_rs, 2.0 * math.sin(wx) * cos_rs, 0.0, 0.0
+        return 0.0, 0.0, 0.0, 0.0
+    r = math.sqrt(r2)
+    big_r = math.sqrt(xi * xi + beta2 * r2)
     k1 = omega_u * r
-    u1 = (mach * big_r - x) / (beta2 * r)
-    f_re, f_im, s_re, s_im = integral_brackets(np.abs(u1), k1, fit)
-    upstream = np.flatnonzero(u1 < 0)
-    f_re[upstream] *= -1.0  # I(u1 < 0) = 2 Re I(0) − e^{−ik1u1} conj(bracket at −u1)
-    s_re[upstream] *= -1.0
+    u1 = (mach * big_r - xi) / (beta2 * r)
+    f_re, f_im, s_re, s_im = _brackets_at(abs(u1), k1, a, p, geometric)
+    if u1 < 0:  # I(u1 < 0) = 2 Re I(0) − e^{−ik1u1} conj(bracket at −u1)
+        f_re, s_re = -f_re, -s_re
     root2 = 1.0 + u1 * u1
-    root = np.sqrt(root2)
+    root = math.sqrt(root2)
     mr = mach * r / big_r
-    ratio = x / big_r
+    ratio = xi / big_r
     rr = beta2 * r2 / (big_r * big_r)
-    angle = k1 * u1 + omega_u * x  # e^{−ik1u1} of the kernel times e^{−iωx/U}
-    rotation = np.exp(1j * angle)  # cos and sin in one pass
-    c, s = rotation.real, rotation.imag
+    angle = k1 * u1 + omega_u * xi  # e^{−ik1u1} of the kernel times e^{−iωx/U}
+    c, s = math.cos(angle), math.sin(angle)
     a1, b1 = f_re + mr / root, f_im
     a2 = s_re + mr * (root2 * rr + 2.0 + mr * u1) / (root2 * root)
     b2 = s_im + k1 * mr * mr / root
     k1_re, k1_im = -(c * a1 + s * b1), s * a1 - c * b1  # −e^{−iφ}(a1 + i b1)
     k2_re, k2_im = c * a2 + s * b2, c * b2 - s * a2  # e^{−iφ}(a2 + i b2)
-    if len(upstream):
-        origin1, origin2 = _origin_real(k1[upstream], fit)
-        cx, sx = np.cos(omega_u * x[upstream]), np.sin(omega_u * x[upstream])
-        k1_re[upstream] -= 2.0 * origin1 * cx
-        k1_im[upstream] += 2.0 * origin1 * sx
-        k2_re[upstream] += 2.0 * origin2 * cx
-        k2_im[upstream] -= 2.0 * origin2 * sx
-    t2 = z * (z * cos_rs - y * sin_rs)
-    parts = [(k1_re + 1.0 + ratio) * cos_rs, k1_im * cos_rs,
-             (k2_re - 2.0 - ratio * (2.0 + rr)) * t2, k2_im * t2]
-    if np.any(on_line):
-        downstream = on_line & (x > 0)
-        for part in parts:
-            part[on_line] = 0.0
-        wx = omega_u * x[downstream]
-        parts[0][downstream] = -2.0 * (np.cos(wx) - 1.0) * cos_rs[downstream]
-        parts[1][downstream] = 2.0 * np.sin(wx) * cos_rs[downstream]
-    return tuple(parts)
+    if u1 < 0:
+        s0, _, t1, _ = _fit_sums_at(0.0, k1, a, p, geometric)
+        origin1, origin2 = 1.0 - k1 * k1 * s0, 2.0 + k1 * k1 * (t1 - s0)  # Re I1(0), Re 3 I2(0)
+        cx, sx = math.cos(omega_u * xi), math.sin(omega_u * xi)
+        k1_re -= 2.0 * origin1 * cx
+        k1_im += 2.0 * origin1 * sx
+        k2_re += 2.0 * origin2 * cx
+        k2_im -= 2.0 * origin2 * sx
+    t2 = zi * (zi * cos_rs - yi * sin_rs)
+    return ((k1_re + 1.0 + ratio) * cos_rs, k1_im * cos_rs, (k2_re - 2.0 - ratio * (2.0 + rr)) * t2, k2_im * t2)
+
+
+@numba.njit(nogil=True, cache=True)
+def _kernel_loop(x, y, z, cos_rs, sin_rs, length, omega_u, mach, a, p, geometric, out) -> None:  # pragma: no cover
+    for i in range(x.size):
+        out[0, i], out[1, i], out[2, i], out[3, i] = _kernel_at(x[i], y[i], z[i], cos_rs[i], sin_rs[i], length[i],
+                                                                omega_u, mach, a, p, geometric)
+
+
+@numba.njit(nogil=True, cache=True)
+def _kernel_block_loop(points, cos_r, sin_r, where, cos_s, sin_s, length, omega_u, mach, a, p, geometric,
+                       out) -> None:  # pragma: no cover - compiled
+    """The kernel parts of every receiving point (rows) and doublet point (columns): the receiving point in
+    the sending line's dihedral axes, then :func:`_kernel_at`."""
+    for i in range(points.shape[0]):
+        for j in range(where.shape[0]):
+            dx = points[i, 0] - where[j, 0]
+            dy, dz = points[i, 1] - where[j, 1], points[i, 2] - where[j, 2]
+            cos_rs = cos_r[i] * cos_s[j] + sin_r[i] * sin_s[j]
+            sin_rs = sin_r[i] * cos_s[j] - cos_r[i] * sin_s[j]
+            out[0, i, j], out[1, i, j], out[2, i, j], out[3, i, j] = _kernel_at(
+                dx, dy * cos_s[j] + dz * sin_s[j], -dy * sin_s[j] + dz * cos_s[j], cos_rs, sin_rs, length[j],
+                omega_u, mach, a, p, geometric)
+
+
+def _kernel_parts(x: np.ndarray, y: np.ndarray, z: np.ndarray, cos_rs: np.ndarray, sin_rs: np.ndarray,
+                  omega_u: float, mach: float, fit: ExponentialFit, length: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Real and imaginary parts of P1 and P2 (see :func:`incremental_kernel`), in real arithmetic, flat."""
+    arrays = [np.ascontiguousarray(v, dtype=float).ravel() for v in (x, y, z, cos_rs, sin_rs, length)]
+    out = np.empty((4, arrays[0].size))
+    _kernel_loop(*arrays, float(omega_u), float(mach), fit.a, fit.p, fit.geometric, out)
+    return tuple(out)
 
 
 def incremental_kernel(x: np.ndarray, y: np.ndarray, z: np.ndarray, cos_rs: np.ndarray, sin_rs: np.ndarray,
@@ -302,14 +330,11 @@ class _Senders:
 def _kernel_block(points: np.ndarray, cos_r: np.ndarray, sin_r: np.ndarray, where: np.ndarray, cos_s: np.ndarray,
                   sin_s: np.ndarray, length: np.ndarray, omega_u: float, mach: float, fit: ExponentialFit):
     """Kernel parts (rows × sample points) of doublet points ``where`` (basic) with their lines' dihedral."""
-    dx = points[:, 0, None] - where[None, :, 0]
-    dy, dz = points[:, 1, None] - where[None, :, 1], points[:, 2, None] - where[None, :, 2]
-    shape = dx.shape
-    cos_rs = cos_r[:, None] * cos_s + sin_r[:, None] * sin_s
-    sin_rs = sin_r[:, None] * cos_s - cos_r[:, None] * sin_s
-    parts = _kernel_parts(dx.ravel(), (dy * cos_s + dz * sin_s).ravel(), (-dy * sin_s + dz * cos_s).ravel(),
-                          cos_rs.ravel(), sin_rs.ravel(), omega_u, mach, fit, np.broadcast_to(length, shape).ravel())
-    return [part.reshape(shape) for part in parts]
+    out = np.empty((4, len(points), len(where)))
+    _kernel_block_loop(np.ascontiguousarray(points), cos_r, sin_r, np.ascontiguousarray(where), cos_s, sin_s,
+                       np.ascontiguousarray(np.broadcast_to(length, len(where)), dtype=float), float(omega_u),
+                       float(mach), fit.a, fit.p, fit.geometric, out)
+    return list(out)
 
 
 def _increment_rows(rows: slice, lattice: Lattice, senders: _Senders, omega_u: float, mach: float,

@@ -11,55 +11,67 @@ free-stream angle α gives w/U = −α N_z.
 
 from __future__ import annotations
 
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
+import numba
 import numpy as np
 
 from aerotailor.aero.lattice import Lattice
 
 EPSILON = 1e-5  # a j point this close to a vortex line gets no velocity from it (as PanelAero)
-PAIRS = 1 << 16  # point-horseshoe pairs per block (temporaries of 0.5 MB each)
+PAIRS = 1 << 16  # point-horseshoe pairs per block (a block per thread task)
 
 
 def horseshoe_normalwash(points: np.ndarray, normals: np.ndarray, p1: np.ndarray, p3: np.ndarray,
                          out: np.ndarray | None = None, scale: float = 1.0) -> np.ndarray:
     """Normal velocity (n_points, n_boxes) at ``points`` (normals ``normals``) of unit horseshoes: from +∞
     along x to p1, p1 → p3, p3 to +∞. Segment a → b: (r1 × r2) r0·(r1/|r1| − r2/|r2|) / (4π |r1 × r2|²);
-    semi-infinite line from a along e = x: (e × r)(1 + e·r/|r|) / (4π |e × r|²), r from a. Component
-    arrays, in row blocks (on as many threads as cores), so that the temporaries stay small; added to
-    ``out`` (e.g. the real part of a complex matrix) when given, times ``scale``."""
+    semi-infinite line from a along e = x: (e × r)(1 + e·r/|r|) / (4π |e × r|²), r from a. Compiled point
+    by point (numba), in row blocks on as many threads as cores; added to ``out`` (e.g. the real part of a
+    complex matrix) when given, times ``scale``."""
     out = np.zeros((len(points), len(p1))) if out is None else out  # added to
-    r0 = p3 - p1
-
+    points, normals, p1, p3 = (np.ascontiguousarray(a, dtype=float) for a in (points, normals, p1, p3))
     step = max(1, PAIRS // max(len(p1), 1))
 
     def rows_of(start: int) -> None:
         rows = slice(start, start + step)
-        px, py, pz = (points[rows, i, None] for i in range(3))
-        nx, ny, nz = (normals[rows, i, None] for i in range(3))
-        r1x, r1y, r1z = px - p1[:, 0], py - p1[:, 1], pz - p1[:, 2]
-        r2x, r2y, r2z = px - p3[:, 0], py - p3[:, 1], pz - p3[:, 2]
-        n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-        n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-        cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
-        cross2 = cx * cx + cy * cy + cz * cz
-        with np.errstate(divide="ignore", invalid="ignore"):
-            bound = (r0[:, 0] * (r1x / n1 - r2x / n2) + r0[:, 1] * (r1y / n1 - r2y / n2)
-                     + r0[:, 2] * (r1z / n1 - r2z / n2)) / (4 * np.pi * cross2)
-            bound[(n1 < EPSILON) | (n2 < EPSILON) | (cross2 < EPSILON**2)] = 0.0
-            d1, d3 = r1y * r1y + r1z * r1z, r2y * r2y + r2z * r2z
-            leg1 = (1 + r1x / n1) / (4 * np.pi * d1)  # from p1 to +∞; the horseshoe runs it backwards
-            leg3 = (1 + r2x / n2) / (4 * np.pi * d3)
-            leg1[(n1 < EPSILON) | (d1 < EPSILON**2)] = 0.0
-            leg3[(n2 < EPSILON) | (d3 < EPSILON**2)] = 0.0
-        # e × r = (0, −r_z, r_y)
-        out[rows] += scale * ((nx * cx + ny * cy + nz * cz) * bound + (nz * r2y - ny * r2z) * leg3
-                              - (nz * r1y - ny * r1z) * leg1)
+        _horseshoe_rows(points[rows], normals[rows], p1, p3, float(scale), out[rows])
 
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:  # numpy releases the GIL
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:  # the compiled loop releases the GIL
         list(pool.map(rows_of, range(0, len(points), step)))
     return out
+
+
+@numba.njit(nogil=True, cache=True)
+def _horseshoe_rows(points, normals, p1, p3, scale, out) -> None:  # pragma: no cover - compiled
+    """:func:`horseshoe_normalwash` for a block of rows; a point within EPSILON of a vortex line gets no
+    velocity from it."""
+    four_pi = 4.0 * np.pi
+    for i in range(points.shape[0]):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        for j in range(p1.shape[0]):
+            r1x, r1y, r1z = px - p1[j, 0], py - p1[j, 1], pz - p1[j, 2]
+            r2x, r2y, r2z = px - p3[j, 0], py - p3[j, 1], pz - p3[j, 2]
+            n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+            n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+            cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
+            cross2 = cx * cx + cy * cy + cz * cz
+            w = 0.0
+            if n1 >= EPSILON and n2 >= EPSILON and cross2 >= EPSILON**2:
+                r0x, r0y, r0z = p3[j, 0] - p1[j, 0], p3[j, 1] - p1[j, 1], p3[j, 2] - p1[j, 2]
+                bound = (r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2)
+                         + r0z * (r1z / n1 - r2z / n2)) / (four_pi * cross2)
+                w += (nx * cx + ny * cy + nz * cz) * bound
+            d3 = r2y * r2y + r2z * r2z
+            if n2 >= EPSILON and d3 >= EPSILON**2:  # e × r = (0, −r_z, r_y)
+                w += (nz * r2y - ny * r2z) * (1.0 + r2x / n2) / (four_pi * d3)
+            d1 = r1y * r1y + r1z * r1z
+            if n1 >= EPSILON and d1 >= EPSILON**2:  # from p1 to +∞; the horseshoe runs it backwards
+                w -= (nz * r1y - ny * r1z) * (1.0 + r1x / n1) / (four_pi * d1)
+            out[i, j] += scale * w
 
 
 def downwash_matrix(lattice: Lattice, mach: float = 0.0, xz_symmetry: bool = False,
