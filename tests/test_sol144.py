@@ -58,3 +58,20 @@ def test_deck_that_cannot_be_trimmed_is_named(validation_dir, tmp_path, capsys) 
     assert json.loads((tmp_path / "results.json").read_text())["trim"]["n_failed"] == 2
     assert main(["modes", "--bdf", str(deck), "--out", str(tmp_path / "modes")]) == 1  # the structure alone
     assert "the x axis of its MCID system is normal to the element (12 such elements)" in capsys.readouterr().err
+
+
+def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> None:
+    """BWB (Simcenter Nastran; half model, 11 CAERO1, Mach 0.789, the TFLAP surface): the rigid unsplined
+    derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 of the f06 (seen
+    1e-6): lattice, Mach, symmetry, pitch rate and control surface as Nastran's. Not asserted, the open part
+    of the issue: the splined rigid ones (ours 0.5 % below the unsplined, the box 210032 that no spline
+    covers; Nastran's 2.3 %), the elastic ones and the trim's TFLAP (−0.20 against −0.454)."""
+    folder = validation_dir / "sol144_bwb_composite_pullup"
+    assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
+    ours = json.loads((tmp_path / "results.json").read_text())["trim"]["details"]["1"]["derivatives"]
+    table = _reference(folder, "expected.json")["results"]["stability_derivatives"][0]
+    nastran = {(r["trim_variable"], r["coefficient"]): r["values"][0] for r in table["rows"]}
+    for variable in ("ANGLEA", "PITCH", "TFLAP"):
+        for coefficient in ("CZ", "CMY"):
+            assert ours[variable]["rigid_unsplined"][coefficient] == pytest.approx(nastran[(variable, coefficient)],
+                                                                                   rel=1e-5), (variable, coefficient)

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from aerotailor.aero.derivatives import normalwash_alpha, normalwash_pitch_rate
+from aerotailor.aero.gaf import force_points
 from aerotailor.aero.vlm import aic
 from aerotailor.errors import InputError
 from aerotailor.nastran.aero_reader import (
@@ -161,6 +162,9 @@ def _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id:
     # force): their work on the rigid motions about the CG (balance) and about the reference point (derivatives)
     about_cg = (g_kg @ rigid_body_modes(structure.points, cg)).T @ loads  # (6, n_e + n_var + 1)
     about_reference = (g_kg @ rigid_body_modes(structure.points, reference.point)).T @ loads
+    # and the boxes' own forces (Nastran's "unsplined" rigid derivatives: every box, spline or not)
+    arm = force_points(part) - reference.point
+    about_unsplined = np.vstack([part.normal.T, np.cross(arm, part.normal).T]) @ loads
     n_e, q = len(elastic), float(card.q)
     axes = np.asarray(deck.coords[deck.aeros.rcsid].beta(), dtype=float) if deck.aeros else np.eye(3)
     gravity = 1.0 / float(deck.params["AUNITS"].values[0]) if "AUNITS" in deck.params else 1.0
@@ -191,8 +195,8 @@ def _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id:
         values["ANGLEA"] += rotation[1]  # Nastran's angles are those of the SUPORT point's axes
     if "SIDES" in values:
         values["SIDES"] += rotation[2]
-    derivatives = _derivatives(variables, modes.eigenvalues[elastic], generalized, about_reference, q, n_e,
-                               reference, axes)
+    derivatives = _derivatives(variables, modes.eigenvalues[elastic], generalized, about_reference, about_unsplined,
+                               q, n_e, reference, axes)
     return {"mach": float(card.mach), "q": q, "symmetry_xz": symmetry, "free": free,
             "variables": {**fixed, **values}, "condition": condition, "n_elastic_modes": n_e,
             "derivatives": derivatives,
@@ -242,9 +246,11 @@ def _support_rotation(structure, suport: dict, u: np.ndarray) -> np.ndarray:
     return points.cd_axes[i].T @ u[points.dof_offset[i] + 3:points.dof_offset[i] + 6]
 
 
-def _derivatives(variables, omega2, generalized, about_reference, q, n_e, reference, axes) -> dict:
-    """CY, CZ, CMX, CMY, CMZ per unit variable, rigid and elastic unrestrained, in the RCSID axes about the
-    AEROS point (moments on S c for CMY, S b for CMX and CMZ): the elastic ones with
+def _derivatives(variables, omega2, generalized, about_reference, about_unsplined, q, n_e, reference,
+                 axes) -> dict:
+    """CY, CZ, CMX, CMY, CMZ per unit variable, rigid (splined, as the structure receives the loads),
+    rigid unsplined (the boxes' forces themselves) and elastic unrestrained, in the RCSID axes about the AEROS
+    point (moments on S c for CMY, S b for CMX and CMZ): the elastic ones with
     η = (Ω − q Q_ee)⁻¹ q Q_e,variable."""
     flexible = np.diag(omega2) - q * generalized[:, :n_e]
     out = {}
@@ -252,7 +258,7 @@ def _derivatives(variables, omega2, generalized, about_reference, q, n_e, refere
         column = n_e + k
         eta = np.linalg.solve(flexible, q * generalized[:, column])
         rows = {}
-        for kind, work in (("rigid", about_reference[:, column]),
+        for kind, work in (("rigid", about_reference[:, column]), ("rigid_unsplined", about_unsplined[:, column]),
                            ("elastic", about_reference[:, column] + about_reference[:, :n_e] @ eta)):
             force, moment = axes @ work[:3], axes @ work[3:]
             rows[kind] = {"CY": float(force[1] / reference.area), "CZ": float(force[2] / reference.area),
