@@ -15,6 +15,7 @@ from aerotailor.materials import Laminate, Ply
 from aerotailor.nastran.laminate_cards import add_laminate_cards
 from aerotailor.nastran.structure_reader import read_structure
 from aerotailor.structure.design_modes import ZonedModes
+from aerotailor.structure.load_ritz import mean_axis_matrix
 
 RNG = np.random.default_rng(11)
 
@@ -59,7 +60,7 @@ def _flexibility(direct: DirectTrim, design: dict, mass: float) -> np.ndarray:
     """F_aa = S_a G S_aᵀ of the design (the trims themselves do not enter)."""
     zoned = direct.zoned
     k, m = zoned.matrices(zoned.parameters(design["A"], design["B"], design["D"], design["H"]), design["mass"])
-    bordered = direct._bordered(k, m).toarray()
+    bordered = mean_axis_matrix(k, m, direct.rigid).toarray()
     rows = zoned.output_rows[:direct.n_a].toarray()
     rhs = np.vstack([rows.T, np.zeros((direct.rigid.shape[1], direct.n_a))])
     return rows @ np.linalg.solve(bordered, rhs)[:k.shape[0]]

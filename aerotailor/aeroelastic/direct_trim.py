@@ -2,6 +2,7 @@
 static aeroelastic solution of Nastran's SOL 144), with exact design derivatives.
 
 Mean axes (inertia relief): for a load ℓ the elastic deformation u = G ℓ solves the bordered system
+(:func:`aerotailor.structure.load_ritz.mean_axis_solver`)
 
     [K    M R] [u]   [ℓ]
     [RᵀM   0 ] [λ] = [0]      (Rᵀ M u = 0; K u = ℓ − M R λ, the load less its rigid-body inertia)
@@ -33,7 +34,7 @@ import scipy.sparse.linalg as spla
 from aerotailor.aeroelastic.trim import CONDITION_LIMIT, G, TrimError, pitch_rate_hat
 from aerotailor.errors import InputError
 from aerotailor.structure.design_modes import PARAMETERS, ZonedModes
-from aerotailor.structure.eigensolver import factorize_indefinite
+from aerotailor.structure.load_ritz import mean_axis_solver
 from aerotailor.structure.mass_properties import rigid_body_modes
 
 LONGITUDINAL = [0, 2, 4]  # x and z translation and pitch: the rigid motions of the symmetric half
@@ -96,16 +97,12 @@ class DirectTrim:
             raise InputError(f"{source}: the rigid-body motions are not in the free set (constraints to ground?)")
         self.output_rows = zoned.output_rows.tocsr()
 
-    def _bordered(self, k: sp.csr_matrix, m: sp.csr_matrix) -> sp.csr_matrix:
-        mr = sp.csr_matrix(m @ self.rigid)
-        return sp.bmat([[k, mr], [mr.T, None]], format="csr")
-
     def solve(self, a, b, d, h, mass_per_area, mass: float, x_cg: float, tolerate: bool = False) -> DirectSolution:
         """Every flight point; a point beyond divergence is a TrimError, or with ``tolerate`` NaN and its
         message in ``errors`` (a sweep goes on)."""
         zoned, terms, n_a = self.zoned, self.terms, self.n_a
         k, m = zoned.matrices(zoned.parameters(a, b, d, h), mass_per_area)
-        solve = factorize_indefinite(self._bordered(k, m), "the free aircraft's flexibility (mean axes)")
+        solve = mean_axis_solver(k, m, self.rigid, "the free aircraft")
         n = k.shape[0]
         rhs = np.zeros((n + self.rigid.shape[1], self.output_rows.shape[0]))
         rhs[:n] = self.output_rows.T.toarray()

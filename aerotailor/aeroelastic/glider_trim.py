@@ -31,6 +31,7 @@ from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.structure.glider_model import Glider, build_glider
 from aerotailor.structure.mass_properties import mass_properties, rigid_body_modes
 from aerotailor.structure.modes import normal_modes
+from aerotailor.structure.symmetry import mirror_grids
 
 SPEED_OF_SOUND = 340.29  # m/s, ISA sea level
 DENSITY = 1.225  # kg/m³, ISA sea level
@@ -90,15 +91,14 @@ def root_bending_arms(lattice, groups: np.ndarray, root_y: float) -> np.ndarray:
 
 
 def _symmetry(points, shapes: np.ndarray) -> np.ndarray:
-    """Per mode Σ(u_x u_x' − u_y u_y' + u_z u_z') / Σ|u|² over the grids with a mirror partner (x, −y, z):
+    """Per mode Σ(u_x u_x' − u_y u_y' + u_z u_z') / Σ|u|² over the grids with a mirror partner (x, −y, z),
+    paired as :func:`~aerotailor.structure.symmetry.mirror_grids` pairs them (coincident hinge grids by id):
     +1 for a symmetric mode, −1 for an antisymmetric one."""
-    grids = np.where(~points.is_scalar)[0]
-    key = {tuple(k): i for i, k in zip(grids, np.round(points.xyz[grids], 5).tolist(), strict=True)}
-    pairs = [(i, key.get((x, -y, z))) for i, (x, y, z) in zip(grids, np.round(points.xyz[grids], 5).tolist(),
-                                                             strict=True) if y > 1e-6]
-    pairs = np.array([p for p in pairs if p[1] is not None])
-    if not len(pairs):
-        raise InputError("the structure has no mirror-image grids: symmetric modes cannot be told apart")
+    mirror = mirror_grids(points, "the glider")
+    index = np.arange(len(mirror))
+    right = index[mirror != index]
+    right = right[points.xyz[right, 1] > 0]
+    pairs = np.column_stack([right, mirror[right]])
 
     def basic(index: np.ndarray) -> np.ndarray:  # (n, 3, n_modes) translations in basic
         local = shapes[points.dof_offset[index][:, None] + np.arange(3)]

@@ -19,6 +19,18 @@ from aerotailor.structure.eigensolver import factorize_indefinite
 from aerotailor.structure.modes import Modes
 
 
+def mean_axis_matrix(stiffness: sp.spmatrix, mass: sp.spmatrix, rigid: np.ndarray) -> sp.csr_matrix:
+    """The bordered matrix [[K, M R], [Rᵀ M, 0]] of the module (R: the rigid or zero modes, columns)."""
+    mass_rigid = sp.csr_matrix(mass @ rigid)
+    return sp.bmat([[stiffness, mass_rigid], [mass_rigid.T, None]], format="csr")
+
+
+def mean_axis_solver(stiffness: sp.spmatrix, mass: sp.spmatrix, rigid: np.ndarray, source: str):
+    """X ↦ A⁻¹ X for the bordered matrix A: the rows of K of the solution are G ℓ for the load rows ℓ."""
+    return factorize_indefinite(mean_axis_matrix(stiffness, mass, rigid),
+                                f"{source}: the free structure's flexibility (mean axes)")
+
+
 def load_ritz_modes(modes: Modes, load_dofs: np.ndarray, source: str = "model") -> Modes:
     """``modes`` (its zero modes and matrices) with the elastic modes replaced by the Ritz vectors of the
     flexibility at ``load_dofs`` (indices of all DOFs): K-orthogonal, mass-normalised, ascending in their
@@ -28,9 +40,7 @@ def load_ritz_modes(modes: Modes, load_dofs: np.ndarray, source: str = "model") 
     k_ff = (t.T @ modes.stiffness @ t).tocsr()
     m_ff = (t.T @ modes.mass @ t).tocsr()
     zero = modes.shapes[reduction.free_dofs, :modes.n_zero]
-    m_zero = sp.csr_matrix(m_ff @ zero)
-    solve = factorize_indefinite(sp.bmat([[k_ff, m_zero], [m_zero.T, None]], format="csr"),
-                                 f"{source}: the free structure's flexibility (mean axes)")
+    solve = mean_axis_solver(k_ff, m_ff, zero, source)
     n_f = k_ff.shape[0]
     load_dofs = np.asarray(load_dofs, dtype=np.int64)
     rhs = np.zeros((n_f + modes.n_zero, len(load_dofs)))
