@@ -28,7 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aerotailor.aeroelastic.trim import CONDITION_LIMIT, G, TrimError, pitch_rate_hat
@@ -57,12 +56,11 @@ class FlightTerms:
 @dataclass
 class PointSystem:
     """One flight point's trim system: the LU of its matrix, the aerodynamic load h per q∞ at the spline
-    DOFs, q∞, q̂ and the matrix's condition number (1-norm estimate)."""
+    DOFs, q∞ and the matrix's condition number (1-norm estimate)."""
 
     factor: tuple
     load: np.ndarray
     q: float
-    q_hat: float
     condition: float
 
 
@@ -73,8 +71,6 @@ class DirectSolution:
     alpha: np.ndarray
     elevator: np.ndarray
     displacements: np.ndarray  # (n_points, n_o)
-    stiffness: sp.csr_matrix
-    mass: sp.csr_matrix
     solve: object  # A⁻¹
     flexibility_states: np.ndarray  # [u; λ] of X = A⁻¹ [S_oᵀ; 0], (n + 3, n_o)
     flexibility: np.ndarray  # F_oo = S_o G S_oᵀ
@@ -126,13 +122,13 @@ class DirectTrim:
             displacements.append(system.q * flexibility[:, :n_a] @ system.load)
             systems.append(system)
             errors.append(None)
-        return DirectSolution(np.array(alpha), np.array(elevator), np.array(displacements), k, m, solve, states,
+        return DirectSolution(np.array(alpha), np.array(elevator), np.array(displacements), solve, states,
                               flexibility, systems, errors)
 
     def displacement_field(self, solution: DirectSolution, p: int) -> np.ndarray:
         """Every DOF's displacement (the model's, through the free set) at flight point ``p``: u = G S_aᵀ q∞ h."""
         system = solution.systems[p]
-        n = solution.stiffness.shape[0]
+        n = self.rigid.shape[0]
         rhs = np.zeros(n + self.rigid.shape[1])
         rhs[:n] = self.output_rows[:self.n_a].T @ (system.q * system.load)
         return self.zoned.transform @ np.asarray(solution.solve(rhs[:, None]))[:n, 0]
@@ -167,22 +163,21 @@ class DirectTrim:
                             f"the trim system has changed sign; condition number {condition:.3g})")
         x = la.lu_solve(factor, rhs)
         load = work @ x[:n_a] + g[:, 0] * x[n_a] + g[:, 1] * q_hat + g[:, 2] * x[n_a + 1] + g[:, 3]
-        return x, PointSystem(factor, load, q, q_hat, condition)
+        return x, PointSystem(factor, load, q, condition)
 
     def derivatives(self, solution: DirectSolution, mass: float, x_cg: float) -> dict[str, np.ndarray]:
         """d(α, δ, u_o)/d(zone parameters, zone mass per area, mass, x_cg) per flight point: arrays
         (n_points, 2 + n_o, zones, 21 + 1) and (n_points, 2 + n_o) for mass and x_cg."""
         zoned, terms, n_a = self.zoned, self.terms, self.n_a
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
-        n = solution.stiffness.shape[0]
+        n = self.rigid.shape[0]
         n_o = self.output_rows.shape[0]
-        flexibility = solution.flexibility
+        n_design = nz_ * (n_par + 1)
         d_design = np.zeros((len(terms.speed), 2 + n_o, nz_, n_par + 1))
         d_mass = np.zeros((len(terms.speed), 2 + n_o))
         d_xcg = np.zeros((len(terms.speed), 2 + n_o))
         for p, system in enumerate(solution.systems):
-            factor, load, q = system.factor, system.load, system.q
-            state = solution.flexibility_states[:, :n_a] @ load  # [u; λ] of the load ℓ = S_aᵀ h
+            state = solution.flexibility_states[:, :n_a] @ system.load  # [u; λ] of the load ℓ = S_aᵀ h
             u, lam = state[:n], state[n:]
             columns = []  # dA_p [u; λ] for every parameter
             for z in range(nz_):
@@ -191,39 +186,22 @@ class DirectTrim:
             for z in range(nz_):
                 dm = zoned.m_basis[z]
                 columns.append(np.concatenate([dm @ (self.rigid @ lam), self.rigid.T @ (dm @ u)])[:, None])
-            rhs = np.hstack(columns)
-            d_load_flex = -(self.output_rows @ np.asarray(solution.solve(rhs))[:n])  # d(F_o· h) per parameter
-            d_state = self._propagate(factor, flexibility, q, q * d_load_flex, terms.work[p], terms.forces[p])
-            blocks = d_state.reshape(2 + n_o, -1)
-            stiffness = blocks[:, :nz_ * n_par].reshape(2 + n_o, nz_, n_par)
-            d_design[p, :, :, :n_par] = stiffness
-            d_design[p, :, :, n_par] = blocks[:, nz_ * n_par:]
-            weight = terms.nz[p] * G / q
-            d_mass[p] = self._propagate_rigid(factor, flexibility, q, np.array([weight, 0.0]), terms.work[p],
-                                              terms.forces[p])
-            d_xcg[p] = self._propagate_rigid(factor, flexibility, q, np.array([0.0, -weight * mass]), terms.work[p],
-                                             terms.forces[p])
+            # the right-hand sides of the trim system: q dF h in its first rows for the design columns (h
+            # fixed), the lift and moment equations' for mass (n_z g / q) and x_cg (−n_z m g / q)
+            rhs = np.zeros((n_a + 2, n_design + 2))
+            d_output = np.zeros((n_o, n_design + 2))
+            d_output[:, :n_design] = -system.q * (self.output_rows @ np.asarray(solution.solve(np.hstack(columns)))[:n])
+            rhs[:n_a] = d_output[:n_a]
+            weight = terms.nz[p] * G / system.q
+            rhs[n_a, n_design], rhs[n_a + 1, n_design + 1] = weight, -weight * mass
+            dx = la.lu_solve(system.factor, rhs)
+            g = terms.forces[p][:, :4]
+            d_load = terms.work[p] @ dx[:n_a] + np.outer(g[:, 0], dx[n_a]) + np.outer(g[:, 2], dx[n_a + 1])
+            d_state = np.vstack([dx[n_a:n_a + 2], d_output + system.q * solution.flexibility[:, :n_a] @ d_load])
+            d_design[p, :, :, :n_par] = d_state[:, :nz_ * n_par].reshape(2 + n_o, nz_, n_par)
+            d_design[p, :, :, n_par] = d_state[:, nz_ * n_par:n_design]
+            d_mass[p], d_xcg[p] = d_state[:, n_design], d_state[:, n_design + 1]
         return {"design": d_design, "mass": d_mass, "x_cg": d_xcg}
-
-    def _propagate(self, factor, flexibility, q, d_output_load, work, forces) -> np.ndarray:
-        """Given d(q F_o· h)|_h fixed (n_o × k), the total d[α; δ; u_o]: the trim system's solve for
-        d[u_a; α; δ], then du_o = q dF h + q F_oa dh."""
-        n_a = self.n_a
-        rhs = np.vstack([d_output_load[:n_a], np.zeros((2, d_output_load.shape[1]))])
-        dx = la.lu_solve(factor, rhs)
-        g = forces[:, :4]
-        d_load = work @ dx[:n_a] + np.outer(g[:, 0], dx[n_a]) + np.outer(g[:, 2], dx[n_a + 1])
-        du_o = d_output_load + q * flexibility[:, :n_a] @ d_load
-        return np.vstack([dx[n_a:n_a + 2], du_o])
-
-    def _propagate_rigid(self, factor, flexibility, q, d_rigid_rhs, work, forces) -> np.ndarray:
-        """d[α; δ; u_o] for a change of the lift and moment equations' right-hand sides."""
-        n_a = self.n_a
-        rhs = np.concatenate([np.zeros(n_a), d_rigid_rhs])
-        dx = la.lu_solve(factor, rhs)
-        g = forces[:, :4]
-        d_load = work @ dx[:n_a] + g[:, 0] * dx[n_a] + g[:, 2] * dx[n_a + 1]
-        return np.concatenate([dx[n_a:n_a + 2], q * flexibility[:, :n_a] @ d_load])
 
 
 def _determinant_sign(factor) -> float:
