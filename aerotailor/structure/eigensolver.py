@@ -43,14 +43,24 @@ class EigenError(InputError):
 Solver = Callable[[np.ndarray], np.ndarray]
 
 
+def _pardiso(mtype: int):
+    """A PARDISO solver of matrix type ``mtype`` (2 symmetric positive definite, −2 symmetric indefinite)
+    with our parameters: parallel nested-dissection ordering (iparm(2) = 3) and, indefinite, Bunch-Kaufman
+    1x1/2x2 pivots (iparm(21) = 1: a third faster solves than diagonal pivoting here)."""
+    solver = pypardiso.PyPardisoSolver(mtype=mtype)
+    solver.set_iparm(1, 1)  # user iparm
+    solver.set_iparm(2, 3)
+    if mtype == -2:
+        solver.set_iparm(21, 1)
+    return solver
+
+
 def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
     """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
     if pypardiso is not None:
         upper = sp.triu(matrix, format="csr")
         upper.sort_indices()
-        solver = pypardiso.PyPardisoSolver(mtype=2)  # real symmetric positive definite
-        solver.set_iparm(1, 1)  # user iparm; iparm(2) = 3: parallel nested-dissection ordering
-        solver.set_iparm(2, 3)
+        solver = _pardiso(2)
         try:
             solver.factorize(upper)
         except PyPardisoError as exc:
@@ -78,9 +88,7 @@ def factorize_indefinite(matrix: sp.spmatrix, source: str) -> Solver:
         upper = sp.csr_matrix((np.r_[upper.data, np.zeros(n)], (np.r_[upper.row, np.arange(n)],
                                                                  np.r_[upper.col, np.arange(n)])), shape=(n, n))
         upper.sort_indices()
-        solver = pypardiso.PyPardisoSolver(mtype=-2)
-        for key, value in ((1, 1), (2, 3), (21, 1)):
-            solver.set_iparm(key, value)
+        solver = _pardiso(-2)
         try:
             solver.factorize(upper)
         except PyPardisoError as exc:
@@ -113,10 +121,7 @@ class PencilFactor:
         self._k = self._m = np.zeros(len(self._keys))
         self._solver = None
         if pypardiso is not None:
-            self._solver = pypardiso.PyPardisoSolver(mtype=-2)  # real symmetric indefinite
-            self._solver.set_iparm(1, 1)
-            self._solver.set_iparm(2, 3)
-            self._solver.set_iparm(21, 1)  # Bunch-Kaufman 1x1/2x2 pivots: a third faster solves here
+            self._solver = _pardiso(-2)
             self._call(11, np.zeros((n, 1)))
 
     def set_pencil(self, stiffness: sp.spmatrix, mass: sp.spmatrix) -> None:
