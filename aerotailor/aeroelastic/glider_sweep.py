@@ -65,15 +65,11 @@ def sweep(model: GliderTrimModel, speeds_kmh: np.ndarray, n_z: float, models: tu
                 result.rows.append(row | {"error": str(exc)})
                 continue
             eta = point.eta
-            outputs = {name: float(r[:n] @ eta) for name, r in model.output_rows.items()}
-            rigid_inputs = np.array([point.alpha, q_hat, point.elevator, 1.0])
-            bending = q * (bending_e[:n] @ eta + bending_r @ rigid_inputs) - n_z * G * model.wing_mass_moment
-            row |= {"alpha_deg": np.degrees(point.alpha), "elevator_deg": np.degrees(point.elevator),
-                    "tip_deflection_mm": 1000 * outputs["tip_deflection_m"],
-                    "twist86_deg": np.degrees(outputs["twist86_rad"]),
-                    "tailboom_deg": np.degrees(outputs["tailboom_rad"]), "root_bending_Nm": float(bending),
-                    "condition": point.condition}
-            result.rows.append(row)
+            outputs = [float(model.output_rows[name][:n] @ eta)
+                       for name in ("tip_deflection_m", "twist86_rad", "tailboom_rad")]
+            per_q = bending_e[:n] @ eta + bending_r @ np.array([point.alpha, q_hat, point.elevator, 1.0])
+            result.rows.append(row | _outputs(point.alpha, point.elevator, outputs,
+                                              q * per_q - n_z * G * model.wing_mass_moment, point.condition))
             result.eta[(float(kmh), kind)] = eta
     return result
 
@@ -111,15 +107,21 @@ def direct_sweep(data: TailoringData, models: tuple[str, ...] = ("elastic", "rig
                     continue
                 alpha, elevator, condition = point.alpha, point.elevator, point.condition
                 shape = np.zeros(data.n_spline + data.output_matrix.shape[1])
-            tip, twist86, tailboom = data.output_matrix[:3] @ shape[data.n_spline:]
-            rigid_inputs = np.array([alpha, q_hat, elevator, 1.0])
-            bending = q * (data.rigid_forces[p, :, 6] @ shape[:data.n_spline] + data.bending_r[p] @ rigid_inputs) \
-                - n_z * G * data.wing_mass_moment0
-            result.rows.append(row | {"alpha_deg": np.degrees(alpha), "elevator_deg": np.degrees(elevator),
-                                      "tip_deflection_mm": 1000 * tip, "twist86_deg": np.degrees(twist86),
-                                      "tailboom_deg": np.degrees(tailboom), "root_bending_Nm": float(bending),
-                                      "condition": condition})
+            per_q = (data.rigid_forces[p, :, 6] @ shape[:data.n_spline]
+                     + data.bending_r[p] @ np.array([alpha, q_hat, elevator, 1.0]))
+            result.rows.append(row | _outputs(alpha, elevator, data.output_matrix[:3] @ shape[data.n_spline:],
+                                              q * per_q - n_z * G * data.wing_mass_moment0, condition))
     return result, solution
+
+
+def _outputs(alpha: float, elevator: float, deformation, bending: float, condition: float) -> dict:
+    """A trim row's values in the units of trim.csv: α and elevator (rad) in deg; ``deformation`` (tip
+    deflection in m, twist at 86 % span and tail-boom angle in rad) in mm and deg; the root bending moment
+    (N m, q∞ times its per-q∞ terms less n_z g times the wing's static moment of mass) as it is."""
+    tip, twist86, tailboom = deformation
+    return {"alpha_deg": np.degrees(alpha), "elevator_deg": np.degrees(elevator), "tip_deflection_mm": 1000 * tip,
+            "twist86_deg": np.degrees(twist86), "tailboom_deg": np.degrees(tailboom),
+            "root_bending_Nm": float(bending), "condition": condition}
 
 
 def _truncate(aero: ModalAero, n: int) -> ModalAero:
