@@ -81,6 +81,44 @@ def test_transverse_shear_rotation(t300_5208: Ply) -> None:
     assert lam45.transverse_shear[0, 1] == pytest.approx(k * 1e-3 * (7.17e9 - 3.5e9) / 2, rel=1e-12)
 
 
+def test_sandwich_transverse_shear_from_its_core() -> None:
+    # A sandwich whose faces are rigid in transverse shear and whose core carries no bending stress: the
+    # shear stress is constant through the core, τ = Q S_f / D with S_f = E_f t_f d / 2 the faces' first
+    # moment (d the faces' distance) and D = 2 E_f (t_f³/12 + t_f d²/4), so H = G_c D² / (c S_f²)
+    # (Zenkert, An Introduction to Sandwich Construction, 1995, §4.2; about G_c d²/c for thin faces). The
+    # ply-modulus sum κ Σ G t would give the faces' stiffness instead.
+    e_f, g_c, t_f, c = 70e9, 50e6, 0.5e-3, 10e-3
+    face = Ply(E1=e_f, E2=e_f, nu12=0.3, G12=27e9, G13=1e16, G23=1e16, rho=2700.0, name="face")
+    core = Ply(E1=1e-3, E2=1e-3, nu12=0.3, G12=g_c, G13=g_c, G23=g_c, rho=50.0, name="core")
+    lam = Laminate([face, core, face], [t_f, c, t_f], [0, 0, 0])
+    d = c + t_f
+    bending = 2 * e_f * (t_f**3 / 12 + t_f * d**2 / 4)
+    first_moment = e_f * t_f * d / 2
+    expected = g_c * bending**2 / (c * first_moment**2)
+    np.testing.assert_allclose(np.diag(lam.transverse_shear), [expected, expected], rtol=1e-6)
+    assert lam.transverse_shear[0, 0] < 1e-3 * (5 / 6) * 2 * t_f * 1e16  # far from the faces' sum
+
+
+def test_transverse_shear_derivatives_against_central_differences(t300_5208: Ply, glass_fabric: Ply) -> None:
+    # an unsymmetric stack with a soft core: H is a nonlinear function of every thickness and angle
+    core = Ply(E1=50e6, E2=50e6, nu12=0.3, G12=40e6, G13=40e6, G23=30e6, rho=80.0, name="core")
+    stacking = Stacking([glass_fabric, t300_5208, core, t300_5208], symmetric=False)
+    t = np.array([[0.2e-3, 0.3e-3, 4e-3, 0.15e-3]])
+    angles = np.array([[45.0, 10.0, 20.0, -30.0]])
+    derivs = stacking.derivatives(t, angles)
+    for j in range(4):
+        for base, key, h in ((t, "dshear_dt", 1e-4 * t[0, j]), (angles, "dshear_dangle", 1e-3)):
+            up, down = base.copy(), base.copy()
+            up[0, j] += h
+            down[0, j] -= h
+            args_up = (up, angles) if key == "dshear_dt" else (t, up)
+            args_down = (down, angles) if key == "dshear_dt" else (t, down)
+            central = (stacking.properties(*args_up).transverse_shear
+                       - stacking.properties(*args_down).transverse_shear) / (2 * h)
+            scale = np.abs(getattr(derivs, key)).max()
+            assert np.abs(getattr(derivs, key)[:, j] - central).max() <= 1e-6 * scale, (key, j)
+
+
 _PROPERTIES = {
     "A": ("dA_dt", "dA_dangle"),
     "B": ("dB_dt", "dB_dangle"),

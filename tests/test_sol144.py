@@ -63,12 +63,19 @@ def test_deck_that_cannot_be_trimmed_is_named(validation_dir, tmp_path, capsys) 
 def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> None:
     """BWB (Simcenter Nastran; half model, 11 CAERO1, Mach 0.789, the TFLAP surface): the rigid unsplined
     derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 of the f06 (seen
-    1e-6): lattice, Mach, symmetry, pitch rate and control surface as Nastran's. Not asserted, the open part
-    of the issue: the splined rigid ones (ours 0.5 % below the unsplined, the box 210032 that no spline
-    covers; Nastran's 2.3 %), the elastic ones and the trim's TFLAP (−0.20 against −0.454)."""
+    1e-6): lattice, Mach, symmetry, pitch rate and control surface as Nastran's; the trim's ANGLEA within
+    2 % (−1.2 % seen). Not asserted, the open part of the issue: the splined rigid ones (ours 0.5 % below the
+    unsplined, the box 210032 that no spline covers; Nastran's 2.3 %), the elastic ones and the trim's TFLAP
+    (−0.23 against −0.454). The flap hangs on two RBE2s at single sandwich-shell nodes: its flexibility is
+    the nodal rotation of those shells, set by the honeycomb core's transverse shear (the equilibrium
+    shear stiffness moved TFLAP from −0.20 to −0.23 and the elastic TFLAP CZ from 0.526 to 0.427, Nastran
+    0.357) and by the element; MYSTRAN's flap on the same SOL 101 is 1.35 times as flexible as ours."""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
-    ours = json.loads((tmp_path / "results.json").read_text())["trim"]["details"]["1"]["derivatives"]
+    trim = json.loads((tmp_path / "results.json").read_text())["trim"]
+    reference = _reference(folder, "reference.json")["checks"][0]["trim"]["1"]
+    assert trim["subcases"]["1"]["ANGLEA"] == pytest.approx(reference["ANGLEA"], rel=0.02)
+    ours = trim["details"]["1"]["derivatives"]
     table = _reference(folder, "expected.json")["results"]["stability_derivatives"][0]
     nastran = {(r["trim_variable"], r["coefficient"]): r["values"][0] for r in table["rows"]}
     for variable in ("ANGLEA", "PITCH", "TFLAP"):

@@ -6,11 +6,17 @@ lies at ``z0`` (default −T/2); LAM = SYM lists the plies of the bottom half on
 mid-plane. Voigt order (xx, yy, xy) with engineering shear strain; transverse shear order (xz, yz).
 
     A = Σ Q̄ₖ (zₖ₊₁ − zₖ),   B = ½ Σ Q̄ₖ (zₖ₊₁² − zₖ²),   D = ⅓ Σ Q̄ₖ (zₖ₊₁³ − zₖ³),
-    H = κ Σ Q̄ˢₖ (zₖ₊₁ − zₖ)   (transverse shear, shear correction κ, default 5/6),
-
 with Q̄ from the Tsai-Pagano invariants (Jones, *Mechanics of Composite Materials*, 2nd ed., §2.7 and §4.2).
-Derivatives with respect to each listed ply thickness and angle are exact and analytic; the functions
-accept complex input so that they can be checked by complex step.
+The transverse shear stiffness H (order xz, yz) follows from the shear stresses of cylindrical bending,
+as Nastran derives it for PCOMP: for a shear force Q_a (a = x, y) the equilibrium of the bending stresses
+gives τ_a(z) = Q_a g_a(z) / D_a, g_a(z) = ∫ from the bottom to z of E_a(ζ) (ζ − z_a) dζ, with E_x = Q̄₁₁,
+E_y = Q̄₂₂, z_a the neutral surface of bending in a and D_a the bending stiffness about it; the
+complementary energy ½ ∫ τᵀ (Q̄ˢ)⁻¹ τ dz = ½ Qᵀ F Q gives H = F⁻¹. A homogeneous plate gets H = 5/6 G h;
+a sandwich gets about G_core d²/c from its core (d the faces' distance, c the core's thickness), where the
+sum κ Σ Q̄ˢₖ tₖ of the plies' moduli made it as stiff in shear as its faces (230 times too stiff for the
+BWB deck's honeycomb sandwich). Derivatives with respect to each listed ply thickness and angle are exact:
+closed form for A, B, D, thickness and mass; complex step (exact to rounding) for H. The functions accept
+complex input so that they can be checked by complex step.
 """
 
 from __future__ import annotations
@@ -73,7 +79,6 @@ class Stacking:
         symmetric: bool = False,
         z0: float | None = None,
         nsm: float = 0.0,
-        shear_correction: float = 5.0 / 6.0,
         name: str = "laminate",
     ) -> None:
         if len(plies) == 0:
@@ -82,13 +87,10 @@ class Stacking:
             raise InputError(f"{name}: Z0 = {z0!r} must be a finite number or blank (default −T/2)")
         if not np.isfinite(nsm) or nsm < 0.0:
             raise InputError(f"{name}: NSM = {nsm!r} must be a finite number >= 0")
-        if not 0.0 < shear_correction <= 1.0:
-            raise InputError(f"{name}: shear correction {shear_correction!r} must be in (0, 1]")
         self.plies = tuple(plies)
         self.symmetric = bool(symmetric)
         self.z0 = None if z0 is None else float(z0)
         self.nsm = float(nsm)
-        self.shear_correction = float(shear_correction)
         self.name = name
         n = len(self.plies)
         # full stack, bottom to top: the listed plies, then (LAM=SYM) the same plies mirrored
@@ -138,7 +140,7 @@ class Stacking:
         return full[:, :n] + full[:, n:][:, ::-1]
 
     def _ply_matrices(self, theta: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Q̄ (N,m,3,3), ∂Q̄/∂θ, Q̄ˢ (N,m,2,2) and ∂Q̄ˢ/∂θ for ply angles θ (rad)."""
+        """Q̄ (N,m,3,3), ∂Q̄/∂θ and Q̄ˢ (N,m,2,2) for ply angles θ (rad)."""
         u1, u2, u3, u4, u5 = (self._invariants[:, i] for i in range(5))
         c2, s2, c4, s4 = np.cos(2 * theta), np.sin(2 * theta), np.cos(4 * theta), np.sin(4 * theta)
         q11 = u1 + u2 * c2 + u3 * c4
@@ -164,10 +166,7 @@ class Stacking:
         s44 = g13 * sin2 + g23 * cos2  # yz
         s45 = 0.5 * (g13 - g23) * s2
         qs = np.stack([np.stack([s55, s45], -1), np.stack([s45, s44], -1)], -2)
-        e55 = (g23 - g13) * s2
-        e45 = (g13 - g23) * c2
-        dqs = np.stack([np.stack([e55, e45], -1), np.stack([e45, -e55], -1)], -2)
-        return qbar, dqbar, qs, dqs
+        return qbar, dqbar, qs
 
     def _interfaces(self, t_full: np.ndarray) -> np.ndarray:
         total = t_full.sum(axis=1)
@@ -179,7 +178,7 @@ class Stacking:
         """A, B, D, transverse shear, thickness and mass per area of each zone (rows of the inputs)."""
         t, a = self._check(thicknesses, angles_deg)
         t_full, a_full = t[:, self._full_index], a[:, self._full_index]
-        qbar, _, qs, _ = self._ply_matrices(a_full * DEG)
+        qbar, _, qs = self._ply_matrices(a_full * DEG)
         z = self._interfaces(t_full)
         h1 = z[:, 1:] - z[:, :-1]
         h2 = (z[:, 1:] ** 2 - z[:, :-1] ** 2) / 2.0
@@ -188,7 +187,7 @@ class Stacking:
             A=np.einsum("nk,nkab->nab", h1, qbar),
             B=np.einsum("nk,nkab->nab", h2, qbar),
             D=np.einsum("nk,nkab->nab", h3, qbar),
-            transverse_shear=self.shear_correction * np.einsum("nk,nkab->nab", h1, qs),
+            transverse_shear=equilibrium_shear(qbar, qs, z),
             thickness=t_full.sum(axis=1),
             mass_per_area=t_full @ self._rho + self.nsm,
         )
@@ -198,7 +197,7 @@ class Stacking:
         t, a = self._check(thicknesses, angles_deg)
         t_full, a_full = t[:, self._full_index], a[:, self._full_index]
         n_zones, m = t_full.shape
-        qbar, dqbar, qs, dqs = self._ply_matrices(a_full * DEG)
+        qbar, dqbar, _ = self._ply_matrices(a_full * DEG)
         z = self._interfaces(t_full)
         g = self._dz_dt
         # ∂h_p,k/∂t_j = (z_{k+1}^(p-1) ∂z_{k+1}/∂t_j − z_k^(p-1) ∂z_k/∂t_j) for h2 (p=2) and h3 (p=3)
@@ -210,20 +209,63 @@ class Stacking:
         h1 = (z[:, 1:] - z[:, :-1])[..., None, None]
         h2 = ((z[:, 1:] ** 2 - z[:, :-1] ** 2) / 2.0)[..., None, None]
         h3 = ((z[:, 1:] ** 3 - z[:, :-1] ** 3) / 3.0)[..., None, None]
-        kappa = self.shear_correction
         listed = self._to_listed
+        d_shear_dt, d_shear_dangle = self._shear_derivatives(t_full, a_full)
         return LaminateDerivatives(
             dA_dt=listed(qbar),
             dB_dt=listed(d_b),
             dD_dt=listed(d_d),
-            dshear_dt=listed(kappa * qs),
+            dshear_dt=listed(d_shear_dt),
             dthickness_dt=listed(np.ones((n_zones, m))),
             dmass_dt=listed(np.broadcast_to(self._rho, (n_zones, m))),
             dA_dangle=listed(h1 * dqbar * DEG),
             dB_dangle=listed(h2 * dqbar * DEG),
             dD_dangle=listed(h3 * dqbar * DEG),
-            dshear_dangle=listed(kappa * h1 * dqs * DEG),
+            dshear_dangle=listed(d_shear_dangle),
         )
+
+    def _shear_derivatives(self, t_full: np.ndarray, a_full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """∂H/∂t and ∂H/∂θ (per degree) of every full-stack ply, (N, m, 2, 2), by complex step: H of all
+        m perturbed stacks of all zones in one call, ∂H/∂x = Im H(x + i h) / h (no subtraction: exact)."""
+        n_zones, m = t_full.shape
+        step = 1e-30
+        bump = 1j * step * np.eye(m)
+        t_bumped = (t_full[:, None, :] + bump[None]).reshape(n_zones * m, m)
+        a_bumped = (a_full[:, None, :] + bump[None]).reshape(n_zones * m, m)
+        t_same = np.repeat(t_full, m, axis=0)
+        a_same = np.repeat(a_full, m, axis=0)
+        qbar, _, qs = self._ply_matrices(a_same * DEG)
+        by_t = equilibrium_shear(qbar, qs, self._interfaces(t_bumped)).imag
+        qbar, _, qs = self._ply_matrices(a_bumped * DEG)
+        by_angle = equilibrium_shear(qbar, qs, self._interfaces(t_same)).imag
+        return by_t.reshape(n_zones, m, 2, 2) / step, by_angle.reshape(n_zones, m, 2, 2) / step
+
+
+GAUSS_POINTS, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(3)  # exact for the quartic g_a g_b in a ply
+
+
+def equilibrium_shear(qbar: np.ndarray, qs: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Transverse shear stiffness H (N, 2, 2) of N stacks from the ply matrices Q̄ (N, m, 3, 3) and
+    Q̄ˢ (N, m, 2, 2) and the interfaces z (N, m + 1): H = F⁻¹, F_ab = ∫ g_a g_b (Q̄ˢ)⁻¹_ab dz / (D_a D_b)
+    (see the module)."""
+    modulus = np.stack([qbar[..., 0, 0], qbar[..., 1, 1]], -1)  # E_a of each ply (N, m, 2)
+    bottom, top = z[:, :-1, None], z[:, 1:, None]
+    s0 = np.sum(modulus * (top - bottom), axis=1)
+    s1 = np.sum(modulus * (top**2 - bottom**2) / 2.0, axis=1)
+    s2 = np.sum(modulus * (top**3 - bottom**3) / 3.0, axis=1)
+    neutral = s1 / s0  # (N, 2)
+    bending = s2 - s1 * neutral
+    lever_bottom = bottom - neutral[:, None]
+    lever_top = top - neutral[:, None]
+    # g_a at each ply's bottom: the first moment of E_a below it about the neutral surface
+    ply_moment = 0.5 * modulus * (lever_top**2 - lever_bottom**2)
+    below = np.cumsum(ply_moment, axis=1) - ply_moment
+    half = 0.5 * (top - bottom)  # (N, m, 1)
+    lever = (0.5 * (top + bottom) + half * GAUSS_POINTS[None, None, :])[..., None] - neutral[:, None, None]
+    g = below[:, :, None] + 0.5 * modulus[:, :, None] * (lever**2 - lever_bottom[:, :, None] ** 2)  # (N,m,3,2)
+    tau = g / bending[:, None, None, :]
+    flexibility = np.einsum("nkqa,nkab,nkqb,q,nk->nab", tau, np.linalg.inv(qs), tau, GAUSS_WEIGHTS, half[..., 0])
+    return np.linalg.inv(flexibility)
 
 
 class Laminate:
@@ -242,7 +284,6 @@ class Laminate:
         z0: float | None = None,
         symmetric: bool = False,
         nsm: float = 0.0,
-        shear_correction: float = 5.0 / 6.0,
         name: str = "laminate",
     ) -> None:
         thicknesses = np.asarray(thicknesses, dtype=float)
@@ -254,8 +295,7 @@ class Laminate:
                 f"{name}: {len(plies)} plies, {len(thicknesses)} thicknesses and {len(angles_deg)} angles:"
                 " the three lists must have one entry per ply"
             )
-        self.stacking = Stacking(plies, symmetric=symmetric, z0=z0, nsm=nsm,
-                                 shear_correction=shear_correction, name=name)
+        self.stacking = Stacking(plies, symmetric=symmetric, z0=z0, nsm=nsm, name=name)
         self.thicknesses = thicknesses
         self.angles_deg = angles_deg
         self._properties = self.stacking.properties(thicknesses[None], angles_deg[None])
