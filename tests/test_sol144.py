@@ -69,7 +69,8 @@ def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> Non
     (−0.23 against −0.454). The flap hangs on two RBE2s at single sandwich-shell nodes: its flexibility is
     the nodal rotation of those shells, set by the honeycomb core's transverse shear (the equilibrium
     shear stiffness moved TFLAP from −0.20 to −0.23 and the elastic TFLAP CZ from 0.526 to 0.427, Nastran
-    0.357) and by the element; MYSTRAN's flap on the same SOL 101 is 1.35 times as flexible as ours."""
+    0.357) and by the element; MYSTRAN's flap on the same SOL 101 is 1.35 times as flexible as ours (it
+    reads a blank MAT8 G1Z as zero; with that reading TFLAP is still −0.27)."""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
     trim = json.loads((tmp_path / "results.json").read_text())["trim"]
