@@ -7,9 +7,10 @@ mid-plane. Voigt order (xx, yy, xy) with engineering shear strain; transverse sh
 
     A = Σ Q̄ₖ (zₖ₊₁ − zₖ),   B = ½ Σ Q̄ₖ (zₖ₊₁² − zₖ²),   D = ⅓ Σ Q̄ₖ (zₖ₊₁³ − zₖ³),
 with Q̄ from the Tsai-Pagano invariants (Jones, *Mechanics of Composite Materials*, 2nd ed., §2.7 and §4.2).
-The transverse shear stiffness H (order xz, yz) follows from the shear stresses of cylindrical bending,
-as Nastran derives it for PCOMP: for a shear force Q_a (a = x, y) the equilibrium of the bending stresses
-gives τ_a(z) = Q_a g_a(z) / D_a, g_a(z) = ∫ from the bottom to z of E_a(ζ) (ζ − z_a) dζ, with E_x = Q̄₁₁,
+The transverse shear stiffness H (order xz, yz) follows from the shear stresses of cylindrical bending
+(the equilibrium method, the usual basis of a PCOMP's equivalent transverse shear material): for a
+shear force Q_a (a = x, y) the equilibrium of the bending stresses gives τ_a(z) = Q_a g_a(z) / D_a,
+g_a(z) = ∫ from the bottom to z of E_a(ζ) (ζ − z_a) dζ, with E_x = Q̄₁₁,
 E_y = Q̄₂₂, z_a the neutral surface of bending in a and D_a the bending stiffness about it; the
 complementary energy ½ ∫ τᵀ (Q̄ˢ)⁻¹ τ dz = ½ Qᵀ F Q gives H = F⁻¹. A homogeneous plate gets H = 5/6 G h;
 a sandwich gets about G_core d²/c from its core (d the faces' distance, c the core's thickness), where the
