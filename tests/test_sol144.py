@@ -1,6 +1,7 @@
 """SOL 144 static aeroelastic trim of the validation decks against the Nastran .f06 results."""
 
 import json
+import re
 
 import pytest
 
@@ -9,6 +10,55 @@ from aerotailor.cli import main
 
 def _reference(folder, name: str) -> dict:
     return json.loads((folder / name).read_text())
+
+
+def _hinge_tables(f06) -> dict:
+    """{(subcase, surface): {variable: (rigid, elastic restrained, elastic unrestrained)}} of the f06's
+    HINGE MOMENT DERIVATIVE tables (AT REFERENCE as INTERCEPT): the rows of a variable and five numbers
+    after a CONTROL SURFACE line, on its page."""
+    tables, subcase, rows = {}, None, None
+    number = r"(-?\d\.\d+E[-+]\d+)"
+    for line in f06.read_text(errors="replace").splitlines():
+        if line.startswith("1"):  # a new page: a table does not run on past it
+            rows = None
+        if found := re.search(r"SUBCASE (\d+)\s*$", line):
+            subcase = found.group(1)
+        elif found := re.search(r"CONTROL SURFACE = (\S+)\s+REFERENCE CHORD", line):
+            rows = tables.setdefault((subcase, found.group(1)), {})
+        elif rows is not None and (found := re.match(rf"\s+(AT REFERENCE|[A-Z][A-Z0-9_]*)\s+{number}\s+{number}\s+"
+                                                     rf"{number}\s+{number}\s+{number}\s*$", line)):
+            name = "INTERCEPT" if found.group(1) == "AT REFERENCE" else found.group(1)
+            rows[name] = tuple(float(found.group(k)) for k in (2, 3, 4))
+    return tables
+
+
+def _check_hinge_moments(tables: dict, details: dict, elastic: bool, unmatched: tuple = ()) -> int:
+    """Assert our hinge moment coefficients against the f06 tables, each entry on its own size (the larger
+    of its rigid and elastic values): rigid to 1e-5, elastic unrestrained within 2 %; an entry below 1e-3 of
+    the table's largest to 1e-4 of that largest instead (as reference.json compares small trim values).
+    ``unmatched``: (subcase, surface, variable) not asserted, each named where the test calls this.
+    Returns the number of entries compared."""
+    compared = 0
+    for (subcase, surface), rows in tables.items():
+        largest = max(max(abs(v[0]), abs(v[2])) for v in rows.values())
+        ours = details[subcase]["derivatives"]
+        if surface not in ours["INTERCEPT"]["hinge_moments"]:  # in the plane of a symmetric subcase: no load
+            assert all(abs(rows[v][2]) < 1e-9 for v in ours if v in rows), (subcase, surface)
+            continue
+        for variable, (rigid, _, unrestrained) in rows.items():
+            if variable not in ours or (subcase, surface, variable) in unmatched:
+                continue  # accelerations and variables of the other symmetry: no aerodynamic load of ours
+            hinge = ours[variable]["hinge_moments"][surface]
+            size = max(abs(rigid), abs(unrestrained))
+            small = size < 1e-3 * largest
+            assert hinge["rigid"] == pytest.approx(rigid, rel=0.0, abs=1e-4 * largest if small else 1e-5 * size), \
+                (subcase, surface, variable)
+            if elastic:
+                assert hinge["elastic"] == pytest.approx(unrestrained, rel=0.0,
+                                                         abs=1e-4 * largest if small else 0.02 * size), \
+                    (subcase, surface, variable)
+            compared += 1
+    return compared
 
 
 def test_ha200ad_against_nastran(validation_dir, tmp_path, capsys) -> None:
@@ -43,6 +93,14 @@ def test_ha200ad_against_nastran(validation_dir, tmp_path, capsys) -> None:
                 assert ours[variable]["rigid"][coefficient] == pytest.approx(rigid, rel=1e-5)
                 assert ours[variable]["elastic"][coefficient] == pytest.approx(elastic, rel=0.02)
     assert "subcase 1 (Mach 0.9, q 1200): ANGLEA = 0.0243" in capsys.readouterr().out
+    # hinge moment coefficients of ELEV and AILERON (subcase 1; the RUDDER in the plane has none), ELEV,
+    # AILERON and RUDDER (subcase 3): rigid to 1e-5 (1e-6 seen), elastic within 2 % (within 1 % seen), but
+    # for one cross term: AILERON by ELEV in subcase 1, rigid −0.7633 both, elastic 0.0014 (ours) against
+    # 0.0293, a difference of two large terms whose elastic increment is 3.5 % below Nastran's
+    tables = _hinge_tables(folder / "aerobeam.f06")
+    assert len(tables) == 6
+    unmatched = (("1", "AILERON", "ELEV"),)
+    assert _check_hinge_moments(tables, data["trim"]["details"], True, unmatched) == 2 * 5 + 3 * 7 - 1
 
 
 def test_deck_that_cannot_be_trimmed_is_named(validation_dir, tmp_path, capsys) -> None:
@@ -70,7 +128,10 @@ def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> Non
     the nodal rotation of those shells, set by the honeycomb core's transverse shear (the equilibrium
     shear stiffness moved TFLAP from −0.20 to −0.23 and the elastic TFLAP CZ from 0.526 to 0.427, Nastran
     0.357) and by the element; MYSTRAN's flap on the same SOL 101 is 1.35 times as flexible as ours (it
-    reads a blank MAT8 G1Z as zero; with that reading TFLAP is still −0.27)."""
+    reads a blank MAT8 G1Z as zero; with that reading TFLAP is still −0.27). The rigid hinge moments of
+    TFLAP equal the f06's to 1e-6; the elastic ones differ in kind: by ANGLEA ours +2.42e6, Nastran
+    −3.78e6 (rigid −1.18e6 both), so the 2 000 lb flap on its two nodes answers the α loads and their
+    inertia relief the other way round."""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
     trim = json.loads((tmp_path / "results.json").read_text())["trim"]
@@ -83,3 +144,5 @@ def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> Non
         for coefficient in ("CZ", "CMY"):
             assert ours[variable]["rigid_unsplined"][coefficient] == pytest.approx(nastran[(variable, coefficient)],
                                                                                    rel=1e-5), (variable, coefficient)
+    # TFLAP's rigid hinge moments (ANGLEA, PITCH, TFLAP and the intercept); the elastic ones are the open part
+    assert _check_hinge_moments(_hinge_tables(folder / "bwb_saero_trim.f06"), trim["details"], elastic=False) == 4

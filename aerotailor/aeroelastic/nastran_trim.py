@@ -165,6 +165,8 @@ def _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id:
     # and the boxes' own forces (Nastran's "unsplined" rigid derivatives: every box, spline or not)
     arm = force_points(part) - reference.point
     about_unsplined = np.vstack([part.normal.T, np.cross(arm, part.normal).T]) @ loads
+    # and their hinge moment coefficients about each control surface's hinge line
+    about_hinges = {c.label: c.hinge_arms(part) @ loads for c in controls}
     n_e, q = len(elastic), float(card.q)
     axes = np.asarray(deck.coords[deck.aeros.rcsid].beta(), dtype=float) if deck.aeros else np.eye(3)
     gravity = 1.0 / float(deck.params["AUNITS"].values[0]) if "AUNITS" in deck.params else 1.0
@@ -196,7 +198,7 @@ def _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id:
     if "SIDES" in values:
         values["SIDES"] += rotation[2]
     derivatives = _derivatives(variables, modes.eigenvalues[elastic], generalized, about_reference, about_unsplined,
-                               q, n_e, reference, axes)
+                               about_hinges, q, n_e, reference, axes)
     return {"mach": float(card.mach), "q": q, "symmetry_xz": symmetry, "free": free,
             "variables": {**fixed, **values}, "condition": condition, "n_elastic_modes": n_e,
             "derivatives": derivatives,
@@ -246,12 +248,13 @@ def _support_rotation(structure, suport: dict, u: np.ndarray) -> np.ndarray:
     return points.cd_axes[i].T @ u[points.dof_offset[i] + 3:points.dof_offset[i] + 6]
 
 
-def _derivatives(variables, omega2, generalized, about_reference, about_unsplined, q, n_e, reference,
-                 axes) -> dict:
+def _derivatives(variables, omega2, generalized, about_reference, about_unsplined, about_hinges, q, n_e,
+                 reference, axes) -> dict:
     """CY, CZ, CMX, CMY, CMZ per unit variable, rigid (splined, as the structure receives the loads),
     rigid unsplined (the boxes' forces themselves) and elastic unrestrained, in the RCSID axes about the AEROS
     point (moments on S c for CMY, S b for CMX and CMZ): the elastic ones with
-    η = (Ω − q Q_ee)⁻¹ q Q_e,variable."""
+    η = (Ω − q Q_ee)⁻¹ q Q_e,variable; and each control surface's hinge moment coefficient (Nastran's, on
+    its AESURF CREFC · CREFS), rigid and elastic unrestrained, from the boxes' forces."""
     flexible = np.diag(omega2) - q * generalized[:, :n_e]
     out = {}
     for k, name in enumerate([*variables, "INTERCEPT"]):
@@ -265,5 +268,8 @@ def _derivatives(variables, omega2, generalized, about_reference, about_unspline
                           "CMX": float(moment[0] / (reference.area * reference.span)),
                           "CMY": float(moment[1] / (reference.area * reference.chord)),
                           "CMZ": float(moment[2] / (reference.area * reference.span))}
+        rows["hinge_moments"] = {label: {"rigid": float(work[column]),
+                                         "elastic": float(work[column] + work[:n_e] @ eta)}
+                                 for label, work in about_hinges.items()}
         out[name] = rows
     return out

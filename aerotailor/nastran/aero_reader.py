@@ -19,12 +19,23 @@ SUPPORTED = {"CAERO1", "PAERO1"}
 
 @dataclass
 class ControlSurface:
-    """An AESURF: its boxes (mask over the lattice) and the hinge axis (unit, basic), the y axis of CID1;
-    a positive rotation is about that axis (trailing edge down for a CID with x aft and z up)."""
+    """An AESURF: its boxes (mask over the lattice) and the hinge line (unit axis and a point, basic), the
+    y axis of CID1 through its origin; a positive rotation is about that axis (trailing edge down for a CID
+    with x aft and z up); ``hinge_reference`` = CREFC · CREFS, the hinge moment coefficient's q c S / q."""
 
     label: str
     boxes: np.ndarray
     hinge_axis: np.ndarray
+    hinge_point: np.ndarray
+    hinge_reference: float
+
+    def hinge_arms(self, lattice: Lattice) -> np.ndarray:
+        """Hinge moment coefficient per unit normal force (per q) of each box: ((p − o) × n) · h / (c S), p
+        the box's force point, zero off the surface."""
+        from aerotailor.aero.gaf import force_points
+
+        moment = np.cross(force_points(lattice) - self.hinge_point, lattice.normal) @ self.hinge_axis
+        return np.where(self.boxes, moment, 0.0) / self.hinge_reference
 
     def normalwash(self, lattice: Lattice) -> np.ndarray:
         """w/U of a unit rotation: the box normals turn by h × N, seen by the flow along x."""
@@ -102,8 +113,14 @@ def control_surfaces(path: str | Path, model: BDF, lattice: Lattice,
         if not np.any(np.isin(known, model.aelists[surface.alid1].elements)):
             raise InputError(f"{path}: AESURF {aesurf_id} ({surface.label}): AELIST {surface.alid1} names no box "
                              "of the lattice")
-        axis = np.asarray(model.coords[surface.cid1].beta()[1], dtype=float)  # the system's y axis in basic
-        out.append(ControlSurface(str(surface.label), boxes, axis / np.linalg.norm(axis)))
+        system = model.coords[surface.cid1]
+        axis = np.asarray(system.beta()[1], dtype=float)  # the system's y axis in basic
+        reference = float(surface.crefc) * float(surface.crefs)
+        if not reference > 0:
+            raise InputError(f"{path}: AESURF {aesurf_id} ({surface.label}): CREFC · CREFS = {reference}; "
+                             "both must be > 0")
+        out.append(ControlSurface(str(surface.label), boxes, axis / np.linalg.norm(axis),
+                                  np.asarray(system.origin, dtype=float), reference))
     return out
 
 
