@@ -10,7 +10,9 @@ from aerotailor.cli import main
 from aerotailor.geometry.airfoil import glider_section, read_selig
 from aerotailor.geometry.config import load_config
 from aerotailor.geometry.lifting_surface import wing_planform
+from aerotailor.structure.assembly import mass_matrix
 from aerotailor.structure.glider_model import build_glider, mass_cases, shell_quality
+from aerotailor.structure.mode_names import grid_parts
 from aerotailor.structure.modes import normal_modes
 
 
@@ -97,6 +99,24 @@ def test_rigid_body_and_mechanism_modes(coarse) -> None:
     assert n_surfaces == 6
     assert modes.n_zero == 6 + n_surfaces
     assert 1.0 < modes.frequencies_hz[modes.n_zero] < 3.0
+
+
+def test_mass_items_belong_to_the_part_they_sit_in(coarse) -> None:
+    """The grids of the CONM2 items lie off the shells: the mode names count each with the part of the
+    nearest shell grid, so the water ballast (2 × 52.5 kg at y = ±1.6 m in the reference case) moves with
+    the wings and the pilot, gear and instruments with the fuselage (the water once made a symmetric wing
+    in-plane mode of the medium mesh a "fuselage axial" one)."""
+    glider, _ = coarse
+    model = glider.model
+    nodes, _, _, _, parts, part_index = glider.mesh.mesh.shell_arrays()
+    shell_grids = model.points.index(nodes.ravel())
+    part = grid_parts(model.points.xyz, shell_grids, np.repeat(np.array(parts, dtype=object)[part_index], 4))
+    grid_mass = mass_matrix(model).diagonal()[model.points.dof_offset]
+    items = np.setdiff1d(np.where(grid_mass > 1.0)[0], shell_grids)
+    y = model.points.xyz[items, 1]
+    assert len(items) >= 5 and np.sum(np.abs(y) > 1.0) == 2
+    assert all(part[i] == ("wing_right" if y_i > 1.0 else "wing_left" if y_i < -1.0 else "fuselage")
+               for i, y_i in zip(items, y, strict=True))
 
 
 def test_model_and_modes_commands(tmp_path) -> None:

@@ -9,6 +9,7 @@ displacement of each spanwise strip into a mean (bending) and a chordwise slope 
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from aerotailor.structure.modes import ZERO_HZ
 
@@ -36,6 +37,20 @@ def _bending_or_torsion(w: np.ndarray, x: np.ndarray, y: np.ndarray, m: np.ndarr
     bending = np.sum(m * mean[bins] ** 2)
     torsion = np.sum(m * (slope[bins] * dx) ** 2)
     return "torsion" if torsion > bending else "bending"
+
+
+def grid_parts(xyz: np.ndarray, shell_grids: np.ndarray, shell_parts: np.ndarray) -> np.ndarray:
+    """The part of every grid: that of its shells for the grids ``shell_grids`` (indices, with the part of
+    each in ``shell_parts``), else that of the nearest shell grid (a mass item's grid, the reference grid
+    of a spider: the water ballast at y = ±1.6 m belongs to the wing, the pilot to the fuselage)."""
+    parts = np.empty(len(xyz), dtype=object)
+    parts[shell_grids] = shell_parts
+    on_shell = np.unique(shell_grids)
+    off_shell = np.setdiff1d(np.arange(len(xyz)), on_shell)
+    if len(off_shell):
+        _, nearest = cKDTree(xyz[on_shell]).query(xyz[off_shell])
+        parts[off_shell] = parts[on_shell[nearest]]
+    return parts
 
 
 def mode_names(frequencies: np.ndarray, translations: np.ndarray, xyz: np.ndarray, grid_mass: np.ndarray,
