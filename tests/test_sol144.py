@@ -131,7 +131,9 @@ def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> Non
     reads a blank MAT8 G1Z as zero; with that reading TFLAP is still −0.27). The rigid hinge moments of
     TFLAP equal the f06's to 1e-6; the elastic ones differ in kind: by ANGLEA ours +2.42e6, Nastran
     −3.78e6 (rigid −1.18e6 both), so the 2 000 lb flap on its two nodes answers the α loads and their
-    inertia relief the other way round."""
+    inertia relief the other way round. (With every laminate's transverse shear scaled by 0.3, the TFLAP
+    column comes within 3 % of Nastran's: CZ 0.368/0.357, CMY −3.55/−3.45, hinge moment −3.39e6/−3.33e6;
+    the ANGLEA column stays off, CZ 3.54 against 3.96: two differences, not one.)"""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
     trim = json.loads((tmp_path / "results.json").read_text())["trim"]
