@@ -21,7 +21,8 @@ SUPPORTED = {"CAERO1", "PAERO1"}
 class ControlSurface:
     """An AESURF: its boxes (mask over the lattice) and the hinge line (unit axis and a point, basic), the
     y axis of CID1 through its origin; a positive rotation is about that axis (trailing edge down for a CID
-    with x aft and z up); ``hinge_reference`` = CREFC · CREFS, the hinge moment coefficient's q c S / q."""
+    with x aft and z up); ``hinge_reference`` = CREFC · CREFS: the hinge moment coefficient is
+    M / (q · CREFC · CREFS), as Nastran prints it."""
 
     label: str
     boxes: np.ndarray
