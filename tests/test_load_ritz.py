@@ -35,3 +35,36 @@ def test_static_response_in_the_ritz_basis_is_exact(tmp_path, t300_5208: Ply) ->
     exact = response(every)
     np.testing.assert_allclose(response(ritz), exact, atol=1e-9 * np.abs(exact).max())
     assert np.abs(response(every, 16) - exact).max() > 0.1 * np.abs(exact).max()
+
+
+def test_bwb_spline_basis_gives_the_exact_static_response(validation_dir) -> None:
+    """The SOL 144 basis of a large deck (the BWB, 60 810 DOF) on the DOFs its splines load: the mean-axis
+    response to the spline loads of a unit ANGLEA (the vortex lattice's box forces through G_kgᵀ) equals
+    the bordered solve [[K, MΦ₀], [Φ₀ᵀM, 0]] on the whole structure to 1e-8. (The basis was once built on
+    the splines' box indices instead of their DOF columns: the tip deflection came out 7 times too small.)"""
+    from pyNastran.bdf.bdf import read_bdf
+
+    from aerotailor.aero.derivatives import normalwash_alpha
+    from aerotailor.aero.vlm import aic
+    from aerotailor.aeroelastic.nastran_trim import spline_basis
+    from aerotailor.nastran.aero_reader import read_lattice, read_splines, symmetric_keep, symmetric_part
+    from aerotailor.structure.load_ritz import mean_axis_solver
+
+    path = validation_dir / "sol144_bwb_composite_pullup" / "bwb_saero_trim.bdf"
+    deck = read_bdf(str(path), debug=None)
+    lattice, _ = read_lattice(path, deck)
+    structure = read_structure(path, deck, 1)
+    splines = read_splines(path, deck, lattice, structure)
+    basis = spline_basis(structure, splines, str(path))
+    part, keep = symmetric_part(lattice), symmetric_keep(lattice)
+    box_forces = part.area * np.linalg.solve(aic(part, 0.789, xz_symmetry=True), normalwash_alpha(part))
+    load = splines[0][keep].T @ box_forces
+    shapes = basis.shapes[:, basis.n_zero:]
+    in_basis = shapes @ ((shapes.T @ load) / basis.eigenvalues[basis.n_zero:])
+    reduction = basis.reduction
+    t = reduction.transform.tocsr()
+    stiffness, mass = (t.T @ basis.stiffness @ t).tocsr(), (t.T @ basis.mass @ t).tocsr()
+    zero = basis.shapes[reduction.free_dofs, :basis.n_zero]
+    rhs = np.concatenate([t.T @ load, np.zeros(basis.n_zero)])[:, None]
+    exact = t @ np.asarray(mean_axis_solver(stiffness, mass, zero, str(path))(rhs))[:stiffness.shape[0], 0]
+    np.testing.assert_allclose(in_basis, exact, atol=1e-8 * np.abs(exact).max())

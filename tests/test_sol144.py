@@ -118,22 +118,20 @@ def test_deck_that_cannot_be_trimmed_is_named(validation_dir, tmp_path, capsys) 
     assert "the x axis of its MCID system is normal to the element (12 such elements)" in capsys.readouterr().err
 
 
-def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> None:
-    """BWB (Simcenter Nastran; half model, 11 CAERO1, Mach 0.789, the TFLAP surface): the rigid unsplined
-    derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 of the f06 (seen
-    1e-6): lattice, Mach, symmetry, pitch rate and control surface as Nastran's; the trim's ANGLEA within
-    2 % (−1.2 % seen). Not asserted, the open part of the issue: the splined rigid ones (ours 0.5 % below the
-    unsplined, the box 210032 that no spline covers; Nastran's 2.3 %), the elastic ones and the trim's TFLAP
-    (−0.23 against −0.454). The flap hangs on two RBE2s at single sandwich-shell nodes: its flexibility is
-    the nodal rotation of those shells, set by the honeycomb core's transverse shear (the equilibrium
-    shear stiffness moved TFLAP from −0.20 to −0.23 and the elastic TFLAP CZ from 0.526 to 0.427, Nastran
-    0.357) and by the element; MYSTRAN's flap on the same SOL 101 is 1.35 times as flexible as ours (it
-    reads a blank MAT8 G1Z as zero; with that reading TFLAP is still −0.27). The rigid hinge moments of
-    TFLAP equal the f06's to 1e-6; the elastic ones differ in kind: by ANGLEA ours +2.42e6, Nastran
-    −3.78e6 (rigid −1.18e6 both), so the 2 000 lb flap on its two nodes answers the α loads and their
-    inertia relief the other way round. (With every laminate's transverse shear scaled by 0.3, the TFLAP
-    column comes within 3 % of Nastran's: CZ 0.368/0.357, CMY −3.55/−3.45, hinge moment −3.39e6/−3.33e6;
-    the ANGLEA column stays off, CZ 3.54 against 3.96: two differences, not one.)"""
+def test_bwb_against_nastran(validation_dir, tmp_path) -> None:
+    """BWB (Simcenter Nastran; half model, 60 810 DOF of honeycomb-sandwich shells, 11 CAERO1, Mach 0.789,
+    the TFLAP surface; solved on the Ritz basis of the spline DOFs). Asserted: the rigid unsplined
+    derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 (1e-6 seen) and
+    TFLAP's rigid hinge moments to 1e-5: lattice, Mach, symmetry, pitch rate and control surface as
+    Nastran's; the elastic (unrestrained) CZ and CMY of ANGLEA and PITCH within 2 % (+0.5, +0.2, +1.3,
+    +1.1 % seen); the trim's ANGLEA within 2 % (−0.7 %).
+    Not asserted, the open part of the issue: the trim's TFLAP, −0.394 against −0.454 (−13 %), for the
+    flap's own elastic derivatives are 13 % above Nastran's (CZ 0.404/0.357, CMY −3.90/−3.45). The flap
+    hangs on two RBE2s at single sandwich-shell nodes, so its flexibility is those shells' nodal rotation,
+    set by the core's transverse shear: with MYSTRAN's reading of PCOMP (a blank MAT8 G1Z as zero, the
+    plies' moduli summed: 0.42 of our shear stiffness) TFLAP is −0.443 (−2.4 %) and its CZ 0.374 (+4.7 %);
+    which reading Simcenter takes its f06 does not say. Also open: the splined rigid derivatives (ours
+    0.5 % below the unsplined, the box 210032 that no spline covers; Nastran's 2.3 %)."""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
     trim = json.loads((tmp_path / "results.json").read_text())["trim"]
@@ -146,5 +144,10 @@ def test_bwb_rigid_aerodynamics_against_nastran(validation_dir, tmp_path) -> Non
         for coefficient in ("CZ", "CMY"):
             assert ours[variable]["rigid_unsplined"][coefficient] == pytest.approx(nastran[(variable, coefficient)],
                                                                                    rel=1e-5), (variable, coefficient)
+    elastic = {(r["trim_variable"], r["coefficient"]): r["values"][3] for r in table["rows"]}
+    for variable in ("ANGLEA", "PITCH"):
+        for coefficient in ("CZ", "CMY"):
+            assert ours[variable]["elastic"][coefficient] == pytest.approx(elastic[(variable, coefficient)],
+                                                                           rel=0.02), (variable, coefficient)
     # TFLAP's rigid hinge moments (ANGLEA, PITCH, TFLAP and the intercept); the elastic ones are the open part
     assert _check_hinge_moments(_hinge_tables(folder / "bwb_saero_trim.f06"), trim["details"], elastic=False) == 4

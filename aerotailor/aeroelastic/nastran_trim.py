@@ -39,7 +39,7 @@ from aerotailor.nastran.aero_reader import (
 from aerotailor.nastran.structure_reader import case_value, read_structure
 from aerotailor.structure.load_ritz import load_ritz_modes
 from aerotailor.structure.mass_properties import rigid_body_modes
-from aerotailor.structure.modes import DENSE_LIMIT, normal_modes
+from aerotailor.structure.modes import DENSE_LIMIT, Modes, normal_modes
 
 LONGITUDINAL = ("ANGLEA", "PITCH")  # aerodynamic rigid-body variables of symmetric flow
 LATERAL = ("SIDES", "YAW", "ROLL")  # and of antisymmetric flow
@@ -62,14 +62,7 @@ def trim_subcases(path: str | Path, deck) -> dict:
                 structure = read_structure(path, deck, subcase_id)
                 if splines is None:
                     splines = read_splines(path, deck, lattice, structure)
-                n_dof = structure.points.n_dof
-                if n_dof <= DENSE_LIMIT:  # every mode: the modal trim is exact
-                    modes = normal_modes(structure, n_dof, ground_free_grids=True)
-                else:  # the zero modes, then the exact basis of the static responses to spline loads
-                    modes = normal_modes(structure, ZERO_MODE_SEARCH, ground_free_grids=True)
-                    load_dofs = np.unique(np.concatenate([splines[0].tocsc().indices, splines[1].tocsc().indices]))
-                    modes = load_ritz_modes(modes, load_dofs, str(path))
-                structures[spc] = (structure, modes)
+                structures[spc] = (structure, spline_basis(structure, splines, str(path)))
             structure, modes = structures[spc]
             results[subcase_id] = _trim(path, deck, structure, modes, lattice, reference, splines, subcase_id)
         except InputError as exc:
@@ -77,6 +70,18 @@ def trim_subcases(path: str | Path, deck) -> dict:
     if not results:
         raise InputError(f"{path}: no subcase asks for TRIM")
     return results
+
+
+def spline_basis(structure, splines: tuple, source: str) -> Modes:
+    """The structure's basis for the trim: every mode up to DENSE_LIMIT DOFs (the modal trim is then exact),
+    else the zero modes and the Ritz vectors of the flexibility at the DOFs the splines load or read (the
+    columns of G_kg and D_jg that hold an entry), in which the static response to any spline load is exact."""
+    n_dof = structure.points.n_dof
+    if n_dof <= DENSE_LIMIT:
+        return normal_modes(structure, n_dof, ground_free_grids=True)
+    modes = normal_modes(structure, ZERO_MODE_SEARCH, ground_free_grids=True)
+    load_dofs = np.unique(np.concatenate([splines[0].tocoo().col, splines[1].tocoo().col]))
+    return load_ritz_modes(modes, load_dofs, source)
 
 
 def _normalwash(lattice, reference, controls) -> dict:
