@@ -4,8 +4,9 @@ aircraft, longitudinal and xz-symmetric (or asymmetric) subcases:
 - the structure's free-free modes with as many zero modes as SUPORT DOFs: all of them up to 2 500 DOF,
   else the zero modes and the Ritz vectors of the flexibility at the spline DOFs
   (:mod:`aerotailor.structure.load_ritz`), a basis in which the static response to any aerodynamic load
-  is exact (Nastran's SOL 144 solves on the whole structure too; the lowest 120 eigenmodes used before
-  missed a third of the local flexibility at some BWB spline grids); the elastic ones in the modal trim
+  is exact (Nastran's SOL 144 solves on the whole structure too; the lowest 120 eigenmodes hold as
+  little as 13 % of the local flexibility at some BWB spline DOFs, 86 % at the median, though the response
+  to the distributed α loads comes within 0.6 %); the elastic ones in the modal trim
   (inertia relief by mass orthogonality: Nastran's "elastic unrestrained" aircraft);
 - the vortex lattice at the subcase's Mach number (Nastran's doublet lattice at k = 0), SPLINE1/2/4;
 - trim variables from AESTAT (ANGLEA, PITCH, URDD3, URDD5) and AESURF (through AELIST and the hinge
