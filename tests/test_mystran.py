@@ -52,8 +52,11 @@ def test_glider_deck_against_mystran(tmp_path) -> None:
     independent grids carry only 123 wrongly (MystranSolver/MYSTRANSolver#290, fixed in its development
     branch, not on PyPI), and the glider's spiders are such RBE3s; so both codes solve a variant with the
     spiders as RBE2s and the hinges locked (CM 123456). The first three elastic modes agree within 1 %
-    (0.22 % seen); beyond them MYSTRAN reports 5 rigid-body modes for this free-free model (6 are there)
-    and extra modes, so higher modes are not compared (see issue #4)."""
+    (0.03, 0.08, 0.23 % seen). Beyond them MYSTRAN has modes of the rudder (4.30 Hz) and of the flaps
+    (6.92 Hz) that ours has not: locked by single-node RBE2s, a surface turns about its hinge against the
+    nodal rotational stiffness of the shells, an element-level quantity (as the BWB's flap, see
+    test_sol144). With the hinges free, MYSTRAN finds 11 of the 12 zero modes (two at 0.04 Hz) and the
+    first four elastic modes agree within 0.4 %, the fifth to eighth differ by 5-16 %: not compared."""
     from pyNastran.bdf.bdf import read_bdf
 
     from aerotailor.nastran.deck_writer import write_deck
