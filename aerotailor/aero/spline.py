@@ -80,3 +80,9 @@ def box_matrices(spline: SurfaceSpline, lattice, boxes: np.ndarray, points, grid
         values = matrix(where)[:, :, None] * projection[None]
         out.append(sp.coo_matrix((values.ravel(), at), shape=(lattice.n, points.n_dof)))
     return tuple(out)
+
+
+def spline_dofs(*matrices: sp.spmatrix) -> np.ndarray:
+    """The structural DOFs that box-by-DOF spline matrices (G_kg, D_jg, …) load or read: their columns that
+    hold an entry, sorted (whatever their sparse format)."""
+    return np.unique(np.concatenate([sp.coo_matrix(m).col for m in matrices]))

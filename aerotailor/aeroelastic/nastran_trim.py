@@ -27,6 +27,7 @@ import numpy as np
 
 from aerotailor.aero.derivatives import normalwash_alpha, normalwash_pitch_rate
 from aerotailor.aero.gaf import force_points
+from aerotailor.aero.spline import spline_dofs
 from aerotailor.aero.vlm import aic
 from aerotailor.errors import InputError
 from aerotailor.nastran.aero_reader import (
@@ -81,8 +82,7 @@ def spline_basis(structure, splines: tuple, source: str) -> Modes:
     if n_dof <= DENSE_LIMIT:
         return normal_modes(structure, n_dof, ground_free_grids=True)
     modes = normal_modes(structure, ZERO_MODE_SEARCH, ground_free_grids=True)
-    load_dofs = np.unique(np.concatenate([splines[0].tocoo().col, splines[1].tocoo().col]))
-    return load_ritz_modes(modes, load_dofs, source)
+    return load_ritz_modes(modes, spline_dofs(splines[0], splines[1]), source)
 
 
 def _normalwash(lattice, reference, controls) -> dict:

@@ -24,6 +24,7 @@ from aerotailor.aero.gaf import force_points
 from aerotailor.aero.glider_lattice import glider_lattice
 from aerotailor.aero.glider_normalwash import camber_and_twist, control_rotation
 from aerotailor.aero.glider_spline import glider_splines
+from aerotailor.aero.spline import spline_dofs
 from aerotailor.aero.vlm import aic
 from aerotailor.aeroelastic.direct_trim import DirectTrim, FlightTerms
 from aerotailor.aeroelastic.glider_trim import (
@@ -111,13 +112,13 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
 
     lattice, groups = glider_lattice(glider.config)
     g_kg, d_jg, _ = glider_splines(glider.mesh, model, lattice)
-    spline_dofs = np.unique(np.concatenate([g_kg.indices, d_jg.indices]))
-    g_s, d_s = g_kg[:, spline_dofs].toarray(), d_jg[:, spline_dofs].toarray()
+    loaded = spline_dofs(g_kg, d_jg)
+    g_s, d_s = g_kg[:, loaded].toarray(), d_jg[:, loaded].toarray()
 
     mass = mass_matrix(model)
     shape_dofs, output_matrix, twist_y, root_y, wing_mass_moment = _deformation_rows(glider, mass, twist_stations)
     # longitudinal trim of a symmetric glider loads only its symmetric modes: those alone (3 rigid-body modes)
-    zoned = ZonedModes(model, design, len(zones), np.concatenate([spline_dofs, shape_dofs]), n_modes, n_skip=3,
+    zoned = ZonedModes(model, design, len(zones), np.concatenate([loaded, shape_dofs]), n_modes, n_skip=3,
                        tolerance=tolerance, symmetric=True)
 
     chord = wing_planform(glider.config)["mac_m"]
@@ -146,7 +147,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
     mass0 = np.array([float(st.properties(lam.thicknesses[None], lam.angles_deg[None]).mass_per_area[0])
                       for st, lam in zip(stackings, laminates, strict=True)])  # the laminate alone (no NSM)
     data = TailoringData(zoned, tuple(zones), stackings, [lam.thicknesses for lam in laminates],
-                         [lam.angles_deg for lam in laminates], len(spline_dofs), output_matrix, twist_y,
+                         [lam.angles_deg for lam in laminates], len(loaded), output_matrix, twist_y,
                          np.array(works),
                          np.array(forces), np.array(lift_r), np.array(moment_r), np.array(bending_r),
                          wing_mass_moment, zone_moment,
@@ -155,7 +156,7 @@ def build_tailoring_data(config_path, density: str, out: str | Path, points: lis
                          area, x_centroid, mass0)
     terms = FlightTerms(data.work, data.rigid_forces, data.lift_r, data.moment_r, data.speed, data.density, data.nz,
                         float(chord))
-    data.direct = DirectTrim(zoned, model.points, len(spline_dofs), terms, str(glider.deck))
+    data.direct = DirectTrim(zoned, model.points, len(loaded), terms, str(glider.deck))
     data.glider = glider
     return data
 
