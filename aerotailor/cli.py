@@ -115,12 +115,11 @@ def _model(args: argparse.Namespace) -> None:
 
 
 def _glider_modes(args: argparse.Namespace) -> None:
-    import numpy as np
 
     from aerotailor.post.files import save_figure
     from aerotailor.post.glider_plots import mode_shapes_figure
-    from aerotailor.structure.glider_model import build_glider
-    from aerotailor.structure.mode_names import grid_parts, mode_names
+    from aerotailor.structure.glider_model import build_glider, glider_grid_parts
+    from aerotailor.structure.mode_names import mode_names
     from aerotailor.structure.modes import normal_modes
     from aerotailor.structure.results import grid_translations, write_modes
 
@@ -128,9 +127,7 @@ def _glider_modes(args: argparse.Namespace) -> None:
     model = glider.model
     modes = normal_modes(model, args.n or 30)
     translations = grid_translations(model, modes.shapes)
-    nodes, _, _, _, parts, part_index = glider.mesh.mesh.shell_arrays()
-    grid_part = grid_parts(model.points.xyz, model.points.index(nodes.ravel()),
-                           np.repeat(np.array(parts, dtype=object)[part_index], 4))
+    grid_part = glider_grid_parts(glider)
     diagonal = modes.mass.diagonal()
     grid_mass = diagonal[model.points.dof_offset]  # translational mass of each grid (T1)
     names = mode_names(modes.frequencies_hz, translations, model.points.xyz, grid_mass, list(grid_part))

@@ -11,8 +11,7 @@ from aerotailor.geometry.airfoil import glider_section, read_selig
 from aerotailor.geometry.config import load_config
 from aerotailor.geometry.lifting_surface import wing_planform
 from aerotailor.structure.assembly import mass_matrix
-from aerotailor.structure.glider_model import build_glider, mass_cases, shell_quality
-from aerotailor.structure.mode_names import grid_parts
+from aerotailor.structure.glider_model import build_glider, glider_grid_parts, mass_cases, shell_quality
 from aerotailor.structure.modes import normal_modes
 
 
@@ -108,9 +107,8 @@ def test_mass_items_belong_to_the_part_they_sit_in(coarse) -> None:
     in-plane mode of the medium mesh a "fuselage axial" one)."""
     glider, _ = coarse
     model = glider.model
-    nodes, _, _, _, parts, part_index = glider.mesh.mesh.shell_arrays()
-    shell_grids = model.points.index(nodes.ravel())
-    part = grid_parts(model.points.xyz, shell_grids, np.repeat(np.array(parts, dtype=object)[part_index], 4))
+    part = glider_grid_parts(glider)
+    shell_grids = model.points.index(glider.mesh.mesh.shell_arrays()[0].ravel())
     grid_mass = mass_matrix(model).diagonal()[model.points.dof_offset]
     items = np.setdiff1d(np.where(grid_mass > 1.0)[0], shell_grids)
     y = model.points.xyz[items, 1]

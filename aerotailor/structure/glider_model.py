@@ -16,6 +16,7 @@ from aerotailor.nastran.structure_reader import read_structure
 from aerotailor.structure.assembly import mass_matrix
 from aerotailor.structure.glider_mesh import GliderMesh, build_glider_mesh
 from aerotailor.structure.mass_properties import mass_properties
+from aerotailor.structure.mode_names import grid_parts
 from aerotailor.structure.model import StructuralModel
 
 
@@ -87,6 +88,14 @@ def mass_cases(glider: Glider) -> dict:
                                 "inertia_kgm2": props.inertia_components, "target_mass_kg": case["mass_kg"],
                                 "target_cg_x_m": case.get("cg_x_m")}
     return result
+
+
+def glider_grid_parts(glider: Glider) -> np.ndarray:
+    """The part (component or control surface) of every grid of the glider's model, as
+    :func:`aerotailor.structure.mode_names.grid_parts` assigns it."""
+    nodes, _, _, _, parts, part_index = glider.mesh.mesh.shell_arrays()
+    return grid_parts(glider.model.points.xyz, glider.model.points.index(nodes.ravel()),
+                      np.repeat(np.array(parts, dtype=object)[part_index], 4))
 
 
 def model_summary(glider: Glider) -> dict:
