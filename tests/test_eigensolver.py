@@ -50,7 +50,7 @@ def test_block_lanczos_matches_dense(free_plate, monkeypatch):
 def test_superlu_fallback_gives_the_same_modes(free_plate, monkeypatch):
     _, k_ff, m_ff = free_plate
     values, _ = block_lanczos(factorize(k_ff - SIGMA * m_ff, "plate", SIGMA), m_ff, 12, SIGMA)
-    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    monkeypatch.setattr(eigensolver, "USE_PARDISO", False)
     fallback, vectors = block_lanczos(factorize(k_ff - SIGMA * m_ff, "plate", SIGMA), m_ff, 12, SIGMA)
     # both agree to the accuracy of the factorisations' solves (PARDISO without refinement: ~1e-9)
     np.testing.assert_allclose(fallback[6:], values[6:], rtol=1e-8)
@@ -68,8 +68,8 @@ def test_not_converged_is_an_error(free_plate):
 
 
 def test_indefinite_shifted_matrix_is_an_error():
-    if eigensolver.pypardiso is None:
-        pytest.skip("pypardiso is not installed here")
+    if not eigensolver.USE_PARDISO:
+        pytest.skip("PARDISO is not installed here")
     n = 3000
     stiffness = sp.diags(np.r_[-1e6, np.ones(n - 1)]).tocsr()
     with pytest.raises(EigenError, match=r"deck\.bdf: K − σM is not positive definite"):
@@ -77,7 +77,7 @@ def test_indefinite_shifted_matrix_is_an_error():
 
 
 def test_singular_shifted_matrix_is_an_error_with_superlu(monkeypatch):
-    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    monkeypatch.setattr(eigensolver, "USE_PARDISO", False)
     n = 3000
     singular = sp.diags(np.r_[0.0, np.ones(n - 1)]).tocsr()
     with pytest.raises(EigenError, match=r"deck\.bdf: K − σM is singular"):

@@ -131,13 +131,13 @@ def test_superlu_fallback_gives_the_same_derivatives(cantilever_plate, monkeypat
     """Without PARDISO (no MKL on the platform) Nelson's systems go to SuperLU: the same derivatives."""
     from aerotailor.structure import design_modes, eigensolver
 
-    if eigensolver.pypardiso is None:
+    if not eigensolver.USE_PARDISO:
         pytest.skip("PARDISO is not installed: every run is the fallback")
     structure, zones, tip, lam = cantilever_plate
     inputs = (np.broadcast_to(lam.A, (2, 3, 3)), np.broadcast_to(lam.B, (2, 3, 3)), np.broadcast_to(lam.D, (2, 3, 3)),
               np.broadcast_to(lam.transverse_shear, (2, 2, 2)), np.full(2, lam.mass_per_area))
     pardiso = ZonedModes(structure, zones, 2, tip, n_modes=3).solve(*inputs).derivatives
-    monkeypatch.setattr(eigensolver, "pypardiso", None)
+    monkeypatch.setattr(eigensolver, "USE_PARDISO", False)
     zoned = design_modes.ZonedModes(structure, zones, 2, tip, n_modes=3)
     superlu = zoned.solve(*inputs).derivatives
     assert zoned._pencil._solver is None

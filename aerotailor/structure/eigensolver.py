@@ -9,102 +9,89 @@ pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖ with B_j the l
 (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC Nastran's EIGRL).
 When the basis reaches its size limit the best p Ritz vectors restart it.
 
-The factorisation is PARDISO (Intel MKL, through pypardiso, symmetric positive definite) where it is
-installed, SuperLU otherwise.
+The factorisation is PARDISO (Intel MKL, :mod:`aerotailor.structure.pardiso`, symmetric positive definite)
+where it is installed, SuperLU otherwise.
 """
 
 from __future__ import annotations
 
-import os
-from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 import scipy.linalg as la
+import scipy.linalg.blas as blas
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aerotailor.errors import InputError
+from aerotailor.structure.pardiso import AVAILABLE, Pardiso, PardisoError
 
-try:  # PARDISO from Intel MKL (x86-64 wheels); SuperLU is the portable fallback
-    import pypardiso
-    from pypardiso.pardiso_wrapper import PyPardisoError
-
-    # each PyPardisoSolver looks for MKL's library by searching the whole environment (0.2 s) unless
-    # PYPARDISO_MKL_RT names it: search once
-    os.environ.setdefault("PYPARDISO_MKL_RT", pypardiso.PyPardisoSolver().libmkl._name)
-except ImportError:  # pragma: no cover - depends on the platform
-    pypardiso = None
+USE_PARDISO = AVAILABLE  # False: SuperLU everywhere (the tests of the fallback set it)
 
 
 class EigenError(InputError):
     """The eigen solution failed (not converged, singular shifted matrix, too few modes)."""
 
 
-Solver = Callable[[np.ndarray], np.ndarray]
+class Solver(Protocol):
+    """X ↦ A⁻¹ X for X of shape (n,) or (n, p), written into the column-major ``out`` when given."""
+
+    def __call__(self, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray: ...
 
 
-def _pardiso(mtype: int):
-    """A PARDISO solver of matrix type ``mtype`` (2 symmetric positive definite, −2 symmetric indefinite)
-    with our parameters: parallel nested-dissection ordering (iparm(2) = 3) and, indefinite, Bunch-Kaufman
-    1x1/2x2 pivots (iparm(21) = 1: a third faster solves than diagonal pivoting here) after symmetric
-    scaling and weighted matching (iparm(11) = iparm(13) = 1, as MKL advises for saddle-point systems).
-    Without the matching PARDISO's pivots, confined to its supernodes, lost up to 1e-5 of the G18's
-    mean-axis flexibility at its tail (4e-7 of the largest entry; SuperLU agreed to 1e-9 with the
-    matching), enough to make the trim's finite differences noisy; the matching costs no time here."""
-    solver = pypardiso.PyPardisoSolver(mtype=mtype)
-    solver.set_iparm(1, 1)  # user iparm
-    solver.set_iparm(2, 3)
-    if mtype == -2:
-        solver.set_iparm(21, 1)
-        solver.set_iparm(11, 1)
-        solver.set_iparm(13, 1)
-    return solver
+def _superlu(matrix: sp.spmatrix) -> Solver:
+    lu = spla.splu(sp.csc_matrix(matrix))
+
+    def solve(rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        if out is None:
+            return lu.solve(rhs)
+        out[...] = lu.solve(rhs)
+        return out
+
+    return solve
+
+
+def _upper_with_diagonal(matrix: sp.spmatrix) -> sp.csr_matrix:
+    """The upper triangle in CSR, sorted, every diagonal entry stored (PARDISO wants them, zero or not)."""
+    upper = sp.triu(matrix, format="coo")
+    n = matrix.shape[0]
+    upper = sp.csr_matrix((np.r_[upper.data, np.zeros(n)], (np.r_[upper.row, np.arange(n)],
+                                                             np.r_[upper.col, np.arange(n)])), shape=(n, n))
+    upper.sort_indices()
+    return upper
 
 
 def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
     """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
-    if pypardiso is not None:
-        upper = sp.triu(matrix, format="csr")
-        upper.sort_indices()
-        solver = _pardiso(2)
+    if USE_PARDISO:
         try:
-            solver.factorize(upper)
-        except PyPardisoError as exc:
+            factor = Pardiso(_upper_with_diagonal(matrix), 2)
+            factor.factor()
+        except PardisoError as exc:
             raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "
                              "without mass, or negative stiffness or mass") from None
-
-        def solve(rhs: np.ndarray) -> np.ndarray:
-            return solver.solve(upper, np.asfortranarray(rhs))
-
-        return solve
+        return factor.solve
     try:
-        lu = spla.splu(sp.csc_matrix(matrix))
+        return _superlu(matrix)
     except RuntimeError as exc:
         raise EigenError(f"{source}: K − σM is singular at σ = {sigma:.4g} ({exc}): a mechanism without mass?") \
             from None
-    return lu.solve
 
 
 def factorize_indefinite(matrix: sp.spmatrix, source: str) -> Solver:
     """A solver X ↦ A⁻¹ X for a nonsingular symmetric (indefinite) A: PARDISO's LDLᵀ with Bunch-Kaufman
     pivots, SuperLU where PARDISO is absent."""
-    if pypardiso is not None:
-        upper = sp.triu(matrix, format="coo")
-        n = matrix.shape[0]  # PARDISO wants every diagonal entry stored, zero or not (a saddle point's)
-        upper = sp.csr_matrix((np.r_[upper.data, np.zeros(n)], (np.r_[upper.row, np.arange(n)],
-                                                                 np.r_[upper.col, np.arange(n)])), shape=(n, n))
-        upper.sort_indices()
-        solver = _pardiso(-2)
+    if USE_PARDISO:
         try:
-            solver.factorize(upper)
-        except PyPardisoError as exc:
+            factor = Pardiso(_upper_with_diagonal(matrix), -2)
+            factor.factor()
+        except PardisoError as exc:
             raise EigenError(f"{source}: the symmetric system is singular ({exc})") from None
-        return lambda rhs: solver.solve(upper, np.asfortranarray(rhs))
+        return factor.solve
     try:
-        lu = spla.splu(sp.csc_matrix(matrix))
+        return _superlu(matrix)
     except RuntimeError as exc:
         raise EigenError(f"{source}: the symmetric system is singular ({exc})") from None
-    return lu.solve
 
 
 class PencilFactor:
@@ -112,8 +99,7 @@ class PencilFactor:
     (given once, covering every K and M to come), each with some DOFs pinned (their rows and columns
     replaced by the identity, so that the pattern stays the same): PARDISO's ordering and symbolic analysis
     (phase 11, three quarters of a factorisation here) once, then only the numerical factorisation (phase
-    22) and the solves (33) per λ — pypardiso's public ``factorize`` would analyse every time. SuperLU (a
-    fresh factorisation each time) where PARDISO is absent."""
+    22) and the solves (33) per λ. SuperLU (a fresh factorisation each time) where PARDISO is absent."""
 
     def __init__(self, stiffness_pattern: sp.spmatrix, mass_pattern: sp.spmatrix) -> None:
         self.pattern = (abs(sp.triu(stiffness_pattern, format="csr")) + abs(sp.triu(mass_pattern, format="csr")))
@@ -125,10 +111,12 @@ class PencilFactor:
         if not np.array_equal(self.pattern.indices[self.pattern.indptr[:-1]], np.arange(n)):
             raise EigenError("K − λM: a diagonal entry is missing (a DOF without stiffness or mass)")
         self._k = self._m = np.zeros(len(self._keys))
-        self._solver = None
-        if pypardiso is not None:
-            self._solver = _pardiso(-2)
-            self._call(11, np.zeros((n, 1)))
+        self._solver: Pardiso | None = None
+        if USE_PARDISO:  # the analysis sees the pattern's values (|K| + |M|) for its scaling and matching
+            try:
+                self._solver = Pardiso(self.pattern, -2)
+            except PardisoError as exc:
+                raise EigenError(f"K − λM: {exc}") from None
 
     def set_pencil(self, stiffness: sp.spmatrix, mass: sp.spmatrix) -> None:
         """The K and M that the next factorisations shift."""
@@ -143,14 +131,6 @@ class PencilFactor:
         np.add.at(values, where, upper.data)
         return values
 
-    def _call(self, phase: int, rhs: np.ndarray, source: str = "K − λM") -> np.ndarray:
-        self._solver.set_phase(phase)
-        try:
-            return self._solver._call_pardiso(self.pattern, rhs)
-        except PyPardisoError as exc:
-            step = {11: "analysis", 22: "factorisation", 33: "solve"}[phase]
-            raise EigenError(f"{source}: PARDISO {step} failed ({exc})") from None
-
     def factor(self, shift: float, pinned: np.ndarray, source: str) -> Solver:
         """A solver X ↦ A⁻¹ X for A = K − shift·M with the ``pinned`` DOFs' rows and columns replaced by
         the identity (their solution is the right-hand side's entry there, zero in Nelson's method)."""
@@ -164,52 +144,121 @@ class PencilFactor:
             upper = sp.csr_matrix((data, self.pattern.indices.copy(), self.pattern.indptr.copy()),
                                   shape=self.pattern.shape)
             return factorize(upper + sp.triu(upper, 1, format="csr").T, source, shift)  # SuperLU: any sign
-        self.pattern.data = data
-        self._call(22, np.zeros((self.pattern.shape[0], 1)), source)
-        return lambda rhs: self._call(33, np.asfortranarray(rhs), source)
+        try:
+            self._solver.factor(data)
+        except PardisoError as exc:
+            raise EigenError(f"{source}: {exc}") from None
+        return self._solver.solve
 
 
-def mass_operator(mass: sp.spmatrix) -> Callable[[np.ndarray], np.ndarray]:
-    """X ↦ X M for row blocks X (p × n) of a symmetric M; a diagonal (lumped) M as a row scaling."""
-    mass = sp.csr_matrix(mass)
-    diagonal = mass.diagonal()
-    if mass.nnz == np.count_nonzero(diagonal):
-        return lambda rows: rows * diagonal
-    return lambda rows: np.ascontiguousarray(rows @ mass)
+class MassOperator:
+    """X ↦ X M for row blocks X (p × n) of a symmetric M, written into a buffer: M = D + O with D its
+    diagonal (a row scaling) and O the rest, applied on the DOFs it touches only (the spiders' grids of a
+    lumped mass; every DOF of a coupled one). Fresh arrays of the block's size cost more in page faults
+    than the product itself (0.3 s for 200 MB against 0.05 s in place)."""
+
+    def __init__(self, mass: sp.spmatrix) -> None:
+        mass = sp.csr_matrix(mass)
+        self.diagonal = mass.diagonal()
+        off = (mass - sp.diags(self.diagonal)).tocsr()
+        off.eliminate_zeros()
+        self.touched = np.unique(off.indices)
+        self.off = off[self.touched][:, self.touched].tocsr()
+
+    def __call__(self, rows: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        out = np.multiply(rows, self.diagonal, out=out)
+        if len(self.touched):
+            out[:, self.touched] += rows[:, self.touched] @ self.off
+        return out
 
 
-def _m_orthonormalize(block: np.ndarray, apply_mass: Callable[[np.ndarray], np.ndarray], basis: np.ndarray,
-                      mass_basis: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
-    """Orthogonalise the rows of ``block`` against the M-orthonormal rows of ``basis`` and
-    M-orthonormalise them, twice (block Gram-Schmidt with re-orthogonalisation, as CholQR2), so that
-    the result is orthogonal to working precision even when the block lay nearly in the basis:
-    block = Cᵀ V + Rᵀ Q. Vectors are rows (p × n, C order). Returns Q, Q M, C and R."""
-    coefficients = np.zeros((basis.shape[0], block.shape[0]))
-    r = np.eye(block.shape[0])
-    mass_block = None
-    for _ in range(2):
-        c = mass_basis @ block.T
-        block = block - c.T @ basis
-        # M times the block: once from the sparse M, in the second pass by the same linear update (GEMM)
-        mass_block = apply_mass(block) if mass_block is None else mass_block - c.T @ mass_basis
-        gram = block @ mass_block.T
-        values, vectors = la.eigh(0.5 * (gram + gram.T))
-        if values.max() <= 0.0:
-            raise EigenError("the Krylov block has no mass: the mass matrix is zero on the free set")
-        deflated = values < 1e-24 * values.max()
-        values = np.where(deflated, 1.0, values)
-        transform = (vectors / np.sqrt(values)).T
-        block, mass_block = transform @ block, transform @ mass_block
-        coefficients += c @ r  # block_k = C_kᵀ V + R_kᵀ block_(k+1): accumulate both
-        step = (vectors * np.sqrt(values)).T
-        step[deflated] = 0.0
+def _subtract_projection(block: np.ndarray, basis: np.ndarray, mass_block: np.ndarray) -> np.ndarray:
+    """block ← block − Cᵀ V with C = V M blockᵀ (V the rows of ``basis``), in place (one GEMM into the
+    block's own memory: no temporary of the block's size); returns C."""
+    coefficients = basis @ mass_block.T
+    if len(basis):
+        blas.dgemm(-1.0, basis.T, coefficients, beta=1.0, c=block.T, overwrite_c=True)
+    return coefficients
+
+
+def _normalize(block: np.ndarray, mass_block: np.ndarray) -> np.ndarray | None:
+    """M-orthonormalise the rows of ``block`` in place by Cholesky QR: block = Rᵀ Q with RᵀR = block M blockᵀ
+    (columns scaled to unit norm first); ``mass_block`` (block M) follows. Returns R, or None, leaving both
+    untouched, when the block is too near rank-deficient for it (κ(R) > 1e6)."""
+    gram = block @ mass_block.T
+    scale = np.sqrt(np.abs(np.diag(gram)))
+    if scale.min() <= 1e-150 * max(scale.max(), 1e-300):
+        return None
+    try:
+        r = la.cholesky(gram / np.outer(scale, scale), lower=False)
+    except la.LinAlgError:
+        return None
+    if np.diag(r).min() < 1e-6 * np.diag(r).max():
+        return None
+    r *= scale  # R D: the Cholesky factor of the unscaled Gram matrix
+    for rows in (block, mass_block):  # Qᵀ = blockᵀ R⁻¹, a triangular solve from the right in place
+        blas.dtrsm(1.0, r, rows.T, side=1, lower=0, overwrite_b=True)
+    return r
+
+
+def _normalize_deflating(block: np.ndarray, mass_block: np.ndarray, apply_mass: MassOperator, basis: np.ndarray,
+                         rng: np.random.Generator) -> np.ndarray:
+    """M-orthonormalise a (nearly) rank-deficient block through the eigen decomposition of its Gram matrix:
+    directions below 1e-12 of its largest singular value are replaced by random ones M-orthogonal to the
+    basis and the rest (their rows of R zero). In place; returns R (block = Rᵀ Q)."""
+    gram = block @ mass_block.T
+    values, vectors = la.eigh(0.5 * (gram + gram.T))
+    if values.max() <= 0.0:
+        raise EigenError("the Krylov block has no mass: the mass matrix is zero on the free set")
+    deflated = values < 1e-24 * values.max()
+    values = np.where(deflated, 1.0, values)
+    block[:] = (vectors / np.sqrt(values)).T @ block
+    mass_block[:] = (vectors / np.sqrt(values)).T @ mass_block
+    r = (vectors * np.sqrt(values)).T
+    r[deflated] = 0.0
+    if np.any(deflated):
+        fresh = rng.standard_normal((int(deflated.sum()), block.shape[1]))
+        kept = block[~deflated]
+        for _ in range(2):
+            for rows in (basis, kept):
+                _subtract_projection(fresh, rows, apply_mass(fresh))
+            mass_fresh = apply_mass(fresh)
+            if _normalize(fresh, mass_fresh) is None:
+                raise EigenError("the Krylov block cannot be completed: the mass matrix has too few independent "
+                                 "directions on the free set")
+        block[deflated], mass_block[deflated] = fresh, mass_fresh
+    return r
+
+
+def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: MassOperator, basis: np.ndarray,
+                      rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Orthogonalise the rows of ``block`` (p × n, C order, overwritten by Q) against the M-orthonormal
+    rows of ``basis`` and M-orthonormalise them: block = Cᵀ V + Rᵀ Q; ``mass_block`` receives Q M.
+    Returns C and R. Block classical Gram-Schmidt with Cholesky QR, in passes: first against the last two
+    blocks (where the Lanczos recurrence T V_j = V_(j−1) B_(j−1)ᵀ + V_j A_j + V_(j+1) B_j puts all of the
+    new block's projection in exact arithmetic), then against the whole basis (what rounding left,
+    mostly along converged Ritz vectors), and once more while that pass still removed a cosine above
+    0.1, so that Q is orthogonal to working precision ("twice is enough", Giraud et al., Numer. Math. 101
+    (2005) 87); each pass ends with a Cholesky QR of the block, two or more of them make CholQR2."""
+    size, p = basis.shape[0], block.shape[0]
+    coefficients = np.zeros((size, p))
+    r = np.eye(p)
+    apply_mass(block, out=mass_block)
+    passes = [slice(max(0, size - 2 * p), size), slice(0, size)]
+    full_passes = 0
+    while passes:
+        rows = passes.pop(0)
+        full_passes += rows.start == 0
+        c = _subtract_projection(block, basis[rows], mass_block)
+        apply_mass(block, out=mass_block)
+        step = _normalize(block, mass_block)
+        if step is None:
+            step = _normalize_deflating(block, mass_block, apply_mass, basis, rng)
+        coefficients[rows] += c @ r  # block_k = C_kᵀ V + R_kᵀ block_(k+1): accumulate both
         r = step @ r
-        if np.any(deflated):  # replace the lost directions by random ones orthogonal to everything else
-            fresh = rng.standard_normal((int(deflated.sum()), block.shape[1]))
-            block[deflated], mass_block[deflated], _, _ = _m_orthonormalize(
-                fresh, apply_mass, np.vstack([basis, block[~deflated]]),
-                np.vstack([mass_basis, mass_block[~deflated]]), rng)
-    return block, mass_block, coefficients, r
+        if not passes and size and np.abs(c).max() > 0.1 and full_passes < 4:
+            passes.append(slice(0, size))
+    return coefficients, r
 
 
 def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, source: str = "model",
@@ -217,25 +266,27 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
                   max_solves: int = 40) -> tuple[np.ndarray, np.ndarray]:
     """Lowest ``n_modes`` eigenpairs (λ ascending, x with xᵀ M x = 1, as columns) of K x = λ M x,
     given ``solve`` = (K − σM)⁻¹ (column blocks). Converged when ‖T x − θ x‖_M ≤ tol θ for every
-    wanted pair; the eigenvalues are then exact to about tol² (Rayleigh quotient)."""
+    wanted pair; the eigenvalues are then exact to about tol² (Rayleigh quotient). The basis is one
+    array of rows; each solve writes its block straight into the next rows (a row block is the
+    column-major n × p the solver takes), and the Gram-Schmidt steps work there in place."""
     n = mass.shape[0]
     p = min(n, block_size or n_modes)
-    max_blocks = max(2, min(max_blocks, n // p))
-    apply_mass = mass_operator(mass)
+    max_blocks = max(2, min(max_blocks, n // p - 1))
+    apply_mass = MassOperator(mass)
     rng = np.random.default_rng(20261213)
-    start = rng.standard_normal((p, n))
-    # basis vectors and M times them as rows: each block's transpose is the column-major n × p the solver takes
-    basis = np.empty((p * max_blocks, n))
-    mass_basis = np.empty((p * max_blocks, n))
+    basis = np.empty((p * (max_blocks + 1), n))
+    basis[:p] = rng.standard_normal((p, n))
+    mass_block = np.empty((p, n))  # M times the last block: the next solve's right-hand sides
     solves = 0
     while True:
-        basis[:p], mass_basis[:p], _, _ = _m_orthonormalize(start, apply_mass, basis[:0], mass_basis[:0], rng)
+        _m_orthonormalize(basis[:p], mass_block, apply_mass, basis[:0], rng)
         h = np.zeros((p * (max_blocks + 1), p * max_blocks))
         for step in range(max_blocks):
             size = p * (step + 1)
-            w = np.ascontiguousarray(solve(mass_basis[size - p:size].T).T)  # no copy: the solver returns column-major
+            block = basis[size:size + p]
+            solve(mass_block.T, out=block.T)
             solves += 1
-            q, mq, coefficients, r = _m_orthonormalize(w, apply_mass, basis[:size], mass_basis[:size], rng)
+            coefficients, r = _m_orthonormalize(block, mass_block, apply_mass, basis[:size], rng)
             h[:size, size - p:size] = coefficients
             h[size:size + p, size - p:size] = r
             theta, y = la.eigh(0.5 * (h[:size, :size] + h[:size, :size].T))
@@ -244,13 +295,12 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
             converged = residual <= tol * np.abs(theta[:n_modes])
             if np.all(converged) or step == max_blocks - 1:
                 break
-            basis[size:size + p], mass_basis[size:size + p] = q, mq
         vectors = y[:, :p].T @ basis[:size]
         if np.all(converged):
             break
         if solves >= max_solves:
             raise EigenError(f"{source}: the eigen solution did not converge in {solves} block solves "
                              f"({int(converged.sum())} of {n_modes} modes); ask for fewer modes")
-        start = vectors
+        basis[:p] = vectors  # restart from the best p Ritz vectors
     keep = theta[:n_modes] > 1e-12 * theta[0]  # θ = 0: massless directions (infinite λ) are not modes
     return sigma + 1.0 / theta[:n_modes][keep], vectors[:n_modes][keep].T

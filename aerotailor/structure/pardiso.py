@@ -1,0 +1,118 @@
+"""Intel MKL PARDISO (the sparse direct solver), called on our own arrays.
+
+pypardiso finds and loads MKL's runtime library; its ``solve`` hashes the whole matrix, converts the index
+arrays to 1-based int32 and transposes the solution on every call (about 0.4 s per block solve at 800k
+DOF, more than half of PARDISO's own time). Here the index arrays are converted once per pattern, the
+solution is written into a caller's column-major buffer, and PARDISO's memory is released when the
+factor is garbage-collected (pypardiso never releases it). Phases: 11 ordering and symbolic analysis,
+22 numerical factorisation, 33 forward and backward substitution, −1 release.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import weakref
+
+import numpy as np
+import scipy.sparse as sp
+
+try:  # MKL's x86-64 wheels; where they are absent the callers fall back to SuperLU
+    import pypardiso
+
+    # pypardiso looks for MKL's library by searching the whole environment (0.2 s) unless PYPARDISO_MKL_RT
+    # names it: search once
+    os.environ.setdefault("PYPARDISO_MKL_RT", pypardiso.PyPardisoSolver().libmkl._name)
+    _LIBRARY = pypardiso.PyPardisoSolver().libmkl
+except ImportError:  # pragma: no cover - depends on the platform
+    _LIBRARY = None
+
+AVAILABLE = _LIBRARY is not None
+
+_ERRORS = {-1: "input inconsistent", -2: "not enough memory", -3: "reordering problem",
+           -4: "zero pivot (numerically singular, or not positive definite)", -5: "unclassified internal error",
+           -6: "reordering failed", -7: "diagonal matrix is singular", -8: "32-bit integer overflow",
+           -9: "not enough memory for the out-of-core solver", -10: "cannot open the out-of-core files",
+           -11: "out-of-core read/write error"}
+_PHASES = {11: "analysis", 22: "factorisation", 33: "solve", -1: "release"}
+_INT = ctypes.POINTER(ctypes.c_int32)
+_DOUBLE = ctypes.POINTER(ctypes.c_double)
+
+
+class PardisoError(RuntimeError):
+    """PARDISO returned an error code; ``code`` is the code."""
+
+    def __init__(self, phase: int, code: int) -> None:
+        super().__init__(f"PARDISO {_PHASES.get(phase, phase)}: error {code}, {_ERRORS.get(code, 'unknown')}")
+        self.code = code
+
+
+def _call(handle: np.ndarray, mtype: int, phase: int, n: int, data: np.ndarray, indptr: np.ndarray,
+          indices: np.ndarray, iparm: np.ndarray, rhs: np.ndarray, out: np.ndarray) -> None:
+    error = ctypes.c_int32(0)
+    nrhs = 1 if rhs.ndim == 1 else rhs.shape[1]
+    one = ctypes.c_int32(1)
+    _LIBRARY.pardiso(handle.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), ctypes.byref(one), ctypes.byref(one),
+                     ctypes.byref(ctypes.c_int32(mtype)), ctypes.byref(ctypes.c_int32(phase)),
+                     ctypes.byref(ctypes.c_int32(n)), data.ctypes.data_as(_DOUBLE), indptr.ctypes.data_as(_INT),
+                     indices.ctypes.data_as(_INT), None, ctypes.byref(ctypes.c_int32(nrhs)),
+                     iparm.ctypes.data_as(_INT), ctypes.byref(ctypes.c_int32(0)), rhs.ctypes.data_as(_DOUBLE),
+                     out.ctypes.data_as(_DOUBLE), ctypes.byref(error))
+    if error.value != 0:
+        raise PardisoError(phase, error.value)
+
+
+def _release(handle: np.ndarray, mtype: int, iparm: np.ndarray) -> None:
+    empty, index = np.zeros(1), np.ones(2, dtype=np.int32)
+    _call(handle, mtype, -1, 1, empty, index, index[:1], iparm, empty, empty.copy())
+
+
+class Pardiso:
+    """PARDISO on one sparsity pattern: the upper triangle of a symmetric matrix in CSR with sorted
+    indices and every diagonal entry stored. ``mtype`` 2: symmetric positive definite (Cholesky);
+    −2: symmetric indefinite (LDLᵀ with Bunch-Kaufman 1x1/2x2 pivots after symmetric scaling and weighted
+    matching, iparm(11) = iparm(13) = 1, as MKL advises for saddle-point systems: without the matching
+    PARDISO's pivots, confined to its supernodes, lost up to 1e-5 of the G18's mean-axis flexibility at
+    its tail). Parallel nested-dissection ordering (iparm(2) = 3). Analysis once per pattern, then
+    :meth:`factor` for each set of values on it."""
+
+    def __init__(self, upper: sp.csr_matrix, mtype: int) -> None:
+        if _LIBRARY is None:  # pragma: no cover - depends on the platform
+            raise RuntimeError("PARDISO (Intel MKL) is not installed here")
+        self.n = upper.shape[0]
+        self.mtype = mtype
+        self._indptr = (upper.indptr + 1).astype(np.int32)
+        self._indices = (upper.indices + 1).astype(np.int32)
+        self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
+        self._handle = np.zeros(64, dtype=np.int64)
+        self.iparm = np.zeros(64, dtype=np.int32)
+        self.iparm[[0, 1]] = 1, 3  # own parameters (the others 0); nested dissection (parallel)
+        if mtype == -2:
+            self.iparm[[10, 12, 20]] = 1, 1, 1  # scaling, matching, Bunch-Kaufman pivots
+        self._finalizer = weakref.finalize(self, _release, self._handle, mtype, self.iparm)
+        self._run(11, np.zeros(1), np.zeros(1))
+
+    def _run(self, phase: int, rhs: np.ndarray, out: np.ndarray) -> None:
+        _call(self._handle, self.mtype, phase, self.n, self._data, self._indptr, self._indices, self.iparm, rhs, out)
+
+    def factor(self, data: np.ndarray | None = None) -> None:
+        """Numerical factorisation of the pattern with the values ``data`` (default: those given)."""
+        if data is not None:
+            self._data = np.ascontiguousarray(data, dtype=np.float64)
+        self._run(22, np.zeros(1), np.zeros(1))
+
+    @property
+    def perturbed_pivots(self) -> int:
+        """Pivots PARDISO perturbed in the last factorisation (iparm(14)): a (nearly) singular matrix."""
+        return int(self.iparm[13])
+
+    def solve(self, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """A⁻¹ rhs for rhs of shape (n,) or (n, p); written into ``out`` (column-major, the shape of rhs)
+        when given, which must not be ``rhs``."""
+        rhs = np.asfortranarray(rhs, dtype=np.float64)
+        if out is None:
+            out = np.empty_like(rhs, order="F")
+        elif not (out.flags.f_contiguous and out.shape == rhs.shape and out.dtype == np.float64):
+            raise ValueError("out must be a column-major float64 array of the right-hand side's shape")
+        self._run(33, rhs, out)
+        return out
