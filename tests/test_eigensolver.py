@@ -82,3 +82,36 @@ def test_singular_shifted_matrix_is_an_error_with_superlu(monkeypatch):
     singular = sp.diags(np.r_[0.0, np.ones(n - 1)]).tocsr()
     with pytest.raises(EigenError, match=r"deck\.bdf: K − σM is singular"):
         factorize(singular, "deck.bdf", SIGMA)
+
+
+def test_shifted_upper_is_the_upper_triangle_of_the_pencil():
+    """The compiled merge against scipy: triu(K − σM) with every diagonal entry stored, rows sorted."""
+    rng = np.random.default_rng(7)
+    for trial in range(12):
+        n = int(rng.integers(1, 40))
+        k = sp.random(n, n, density=0.25, random_state=trial, format="csr")
+        m = sp.random(n, n, density=0.1, random_state=100 + trial, format="csr")
+        k, m = k + k.T, m + m.T
+        if trial % 3 == 0:  # rows without a diagonal entry in either matrix
+            k.setdiag(0.0)
+            m.setdiag(0.0)
+            k.eliminate_zeros()
+            m.eliminate_zeros()
+        upper = eigensolver.shifted_upper(k, m, 2.5)
+        np.testing.assert_array_equal(upper.toarray(), sp.triu(k - 2.5 * m).toarray())
+        np.testing.assert_array_equal(upper.indices[upper.indptr[:-1]], np.arange(n))  # the diagonal first
+        assert all(np.all(np.diff(upper.indices[a:b]) > 0)
+                   for a, b in zip(upper.indptr[:-1], upper.indptr[1:], strict=True))
+
+
+def test_mass_operator_with_off_diagonal_terms():
+    """X M by the diagonal plus the touched off-diagonal block, into a buffer, against the sparse product."""
+    rng = np.random.default_rng(3)
+    n = 500
+    coupling = sp.random(n, n, density=0.002, random_state=4, format="csr")
+    mass = (sp.diags(rng.random(n) + 0.1) + coupling + coupling.T).tocsr()
+    rows = rng.standard_normal((5, n))
+    out = np.empty_like(rows)
+    result = eigensolver.MassOperator(mass)(rows, out=out)
+    assert result is out
+    np.testing.assert_allclose(out, rows @ mass.toarray(), rtol=1e-13, atol=1e-13)

@@ -188,14 +188,11 @@ def read_structure(path: str | Path, model: BDF | None = None, subcase: int | No
     grid_ids = np.array(sorted(model.nodes), dtype=np.int64)
     spoint_ids = np.array(sorted(model.spoints), dtype=np.int64)
     ids = np.concatenate([grid_ids, spoint_ids])
-    xyz = np.zeros((len(ids), 3))
-    axes = np.tile(np.eye(3), (len(ids), 1, 1))
-    ps = []
-    for i, gid in enumerate(grid_ids):
-        grid = model.nodes[gid]
-        xyz[i] = grid.get_position()
-        axes[i] = _cd_axes(model, grid.cd, xyz[i], f"{source}: GRID {gid}")
-        ps.append(str(grid.ps or ""))
+    grids = [model.nodes[gid] for gid in grid_ids.tolist()]
+    xyz, axes = _grid_positions(model, grids, grid_ids, source)
+    xyz = np.vstack([xyz, np.zeros((len(spoint_ids), 3))])
+    axes = np.concatenate([axes, np.tile(np.eye(3), (len(spoint_ids), 1, 1))])
+    ps = [str(grid.ps or "") for grid in grids]
     points = Points(ids, xyz, axes, np.r_[np.zeros(len(grid_ids), bool), np.ones(len(spoint_ids), bool)],
                     ps + [""] * len(spoint_ids))
 
@@ -211,49 +208,7 @@ def read_structure(path: str | Path, model: BDF | None = None, subcase: int | No
         except KeyError as exc:
             raise InputError(f"{source}: {where}: {exc.args[0]}") from None
 
-    # ---- shells
-    shell_cache: dict[int, tuple] = {}
-    rows = []
-    for eid, elem in sorted(model.elements.items()):
-        if elem.type not in ("CQUAD4", "CTRIA3"):
-            continue
-        if elem.pid not in shell_cache:
-            shell_cache[elem.pid] = _shell_property(model, elem.pid, source)
-        abd, shear, mpa, nsm, t = shell_cache[elem.pid]
-        nodes = list(elem.node_ids)
-        if None in nodes:
-            raise InputError(f"{source}: {elem.type} {eid} has a blank grid")
-        is_tria = elem.type == "CTRIA3"
-        corner = [elem.T1, elem.T2, elem.T3] + ([] if is_tria else [elem.T4])
-        if getattr(elem, "tflag", 0) == 1:
-            corner = [None if c is None else c * t for c in corner]
-        ratio = np.array([1.0 if (c is None or c < 0) else c / t for c in corner])
-        if is_tria:
-            nodes, ratio = nodes + [nodes[2]], np.r_[ratio, ratio[2]]
-        theta_mcid = elem.theta_mcid
-        if isinstance(theta_mcid, int | np.integer):
-            coord = model.coords.get(theta_mcid)
-            if coord is None:
-                raise InputError(f"{source}: {elem.type} {eid} MCID = {theta_mcid} is not defined")
-            theta, mx = 0.0, np.asarray(coord.beta()[0], dtype=float)
-        else:
-            theta, mx = np.radians(theta_mcid or 0.0), np.full(3, np.nan)
-        rows.append((eid, pidx(nodes, f"{elem.type} {eid}"), is_tria, abd, shear, mpa, nsm, ratio, theta, mx,
-                     elem.zoffset or 0.0, elem.pid))
-    shells = Shells(
-        ids=np.array([r[0] for r in rows], dtype=np.int64),
-        nodes=np.array([r[1] for r in rows], dtype=np.int64).reshape(-1, 4),
-        is_tria=np.array([r[2] for r in rows], dtype=bool),
-        abd=np.array([r[3] for r in rows]).reshape(-1, 6, 6),
-        shear=np.array([r[4] for r in rows]).reshape(-1, 2, 2),
-        mass_per_area=np.array([r[5] for r in rows], dtype=float),
-        nsm=np.array([r[6] for r in rows], dtype=float),
-        thickness_ratio=np.array([r[7] for r in rows]).reshape(-1, 4),
-        theta=np.array([r[8] for r in rows], dtype=float),
-        mcid_x=np.array([r[9] for r in rows]).reshape(-1, 3),
-        zoffs=np.array([r[10] for r in rows], dtype=float),
-        property_ids=np.array([r[11] for r in rows], dtype=np.int64),
-    )
+    shells = _read_shells(model, source, points)
     mcid_notes = _mcid_normal_to_element(shells, points)
 
     beams = _read_beams(model, source, points, pidx)
@@ -264,8 +219,8 @@ def read_structure(path: str | Path, model: BDF | None = None, subcase: int | No
     # ---- constraints
     spc_id = _int_value(model, "SPC", subcase)
     spc = []
-    for i, comps in enumerate(points.permanent_spc):
-        for c in _components(comps):
+    for i in [i for i, comps in enumerate(points.permanent_spc) if comps]:
+        for c in _components(points.permanent_spc[i]):
             spc.append(points.dof_offset[i] + c - 1)
     if spc_id is not None:
         if spc_id not in model.spcs and spc_id not in model.spcadds:
@@ -312,6 +267,79 @@ def read_structure(path: str | Path, model: BDF | None = None, subcase: int | No
         points=points, shells=shells, beams=beams, masses=masses, springs=springs, rigid=rigid,
         spc_dofs=np.unique(np.array(spc, dtype=np.int64)), aset_dofs=aset, wtmass=wtmass, coupled_mass=coupled,
         source=source, n_modes=n_modes, frequency_range_hz=frange, grdpnt=grdpnt, notes=notes,
+    )
+
+
+def _grid_positions(model: BDF, grids: list, grid_ids: np.ndarray, source: str) -> tuple[np.ndarray, np.ndarray]:
+    """Basic positions (n, 3) and displacement-system axes (n, 3, 3) of the GRIDs, system by system."""
+    xyz = np.array([grid.xyz for grid in grids], dtype=float).reshape(-1, 3)
+    cp = np.array([grid.cp or 0 for grid in grids], dtype=np.int64)
+    cd = np.array([grid.cd or 0 for grid in grids], dtype=np.int64)
+    for system in np.unique(cp[cp != 0]).tolist():
+        chosen = np.where(cp == system)[0]
+        if system not in model.coords:
+            raise InputError(f"{source}: GRID {int(grid_ids[chosen[0]])}: CP = {system} is not a defined "
+                             "coordinate system")
+        xyz[chosen] = [grids[i].get_position() for i in chosen.tolist()]
+    axes = np.tile(np.eye(3), (len(grids), 1, 1))
+    for system in np.unique(cd[cd != 0]).tolist():
+        chosen = np.where(cd == system)[0]
+        where = f"{source}: GRID {int(grid_ids[chosen[0]])}"
+        coord = model.coords.get(system)
+        if coord is not None and coord.Type == "R":
+            axes[chosen] = _cd_axes(model, system, xyz[chosen[0]], where)
+        else:
+            axes[chosen] = [_cd_axes(model, system, xyz[i], where) for i in chosen.tolist()]
+    return xyz, axes
+
+
+def _read_shells(model: BDF, source: str, points: Points) -> Shells:
+    """CQUAD4 and CTRIA3 as arrays (a triangle's third grid repeated as its fourth); properties evaluated
+    once per PSHELL/PCOMP."""
+    elements = [elem for _, elem in sorted(model.elements.items()) if elem.type in ("CQUAD4", "CTRIA3")]
+    ne = len(elements)
+    is_tria = np.array([elem.type == "CTRIA3" for elem in elements], dtype=bool)
+    eids = np.array([elem.eid for elem in elements], dtype=np.int64)
+    node_lists = [list(elem.nodes) for elem in elements]  # ids (the read keeps them beside nodes_ref)
+    blank = [i for i, nodes in enumerate(node_lists) if None in nodes]
+    if blank:
+        raise InputError(f"{source}: {elements[blank[0]].type} {eids[blank[0]]} has a blank grid")
+    nodes = np.array([nodes + [nodes[2]] if len(nodes) == 3 else nodes for nodes in node_lists],
+                     dtype=np.int64).reshape(ne, 4)
+    known = np.isin(nodes, points.ids)
+    if not np.all(known):
+        first = int(np.where(~known.all(axis=1))[0][0])
+        raise InputError(f"{source}: {elements[first].type} {eids[first]}: point {int(nodes[first][~known[first]][0])} "
+                         "is not a GRID or SPOINT")
+    pids = np.array([elem.pid for elem in elements], dtype=np.int64)
+    unique_pids, which = np.unique(pids, return_inverse=True)
+    properties = [_shell_property(model, int(pid), source) for pid in unique_pids.tolist()]
+    nominal = np.array([prop[4] for prop in properties])[which]
+    corner = np.array([[elem.T1, elem.T2, elem.T3, elem.T3 if elem.type == "CTRIA3" else elem.T4]
+                       for elem in elements], dtype=float).reshape(ne, 4)  # None -> NaN
+    tflag = np.array([getattr(elem, "tflag", 0) == 1 for elem in elements], dtype=bool)
+    corner = np.where(tflag[:, None], corner * nominal[:, None], corner)
+    ratio = np.where(np.isnan(corner) | (corner < 0), 1.0, corner / nominal[:, None])
+    values = [elem.theta_mcid for elem in elements]  # THETA (a float, degrees) or MCID (an int)
+    mcid = np.array([value if isinstance(value, int | np.integer) else -1 for value in values], dtype=np.int64)
+    theta = np.radians(np.array([0.0 if m >= 0 else (v or 0.0) for v, m in zip(values, mcid, strict=True)]))
+    mcid_x = np.full((ne, 3), np.nan)
+    for system in np.unique(mcid[mcid >= 0]).tolist():
+        chosen = mcid == system
+        coord = model.coords.get(system)
+        if coord is None:
+            first = int(np.argmax(chosen))
+            raise InputError(f"{source}: {elements[first].type} {eids[first]} MCID = {system} is not defined")
+        mcid_x[chosen] = np.asarray(coord.beta()[0], dtype=float)
+    return Shells(
+        ids=eids, nodes=points.index(nodes.ravel()).reshape(ne, 4), is_tria=is_tria,
+        abd=np.array([prop[0] for prop in properties]).reshape(-1, 6, 6)[which],
+        shear=np.array([prop[1] for prop in properties]).reshape(-1, 2, 2)[which],
+        mass_per_area=np.array([prop[2] for prop in properties], dtype=float)[which],
+        nsm=np.array([prop[3] for prop in properties], dtype=float)[which],
+        thickness_ratio=ratio, theta=theta, mcid_x=mcid_x,
+        zoffs=np.array([elem.zoffset or 0.0 for elem in elements], dtype=float),
+        property_ids=pids,
     )
 
 

@@ -1,9 +1,9 @@
 """Global stiffness and mass matrices (scipy.sparse), assembled from the vectorised element matrices.
 
 Element matrices come in basic; each grid's block is turned into its displacement system CD
-(u_basic = Tᵀ u_cd, T with the CD axes as rows). Assembly works on 6x6 grid blocks: the blocks of all
-elements are sorted by (row grid, column grid) and summed by one sparse 0/1 matrix product, which gives a
-block-sparse (BSR) matrix directly; shell mass, a translational pattern the same in x, y and z and in
+(u_basic = Tᵀ u_cd, T with the CD axes as rows). Assembly works on 6x6 grid blocks: the pattern of grid
+pairs is fixed from the connectivity, then a compiled loop adds every element's blocks in place, which
+gives a block-sparse (BSR) matrix directly; shell mass, a translational pattern the same in x, y and z and in
 every displacement system, is summed as a grid-by-grid scalar matrix and expanded by a Kronecker
 product. Scalar elements (CELAS, CMASS, GENEL) are added DOF by DOF.
 """
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import fields, replace
 
+import numba
 import numpy as np
 import scipy.sparse as sp
 
@@ -23,62 +24,71 @@ CHUNK = 2_000  # shells per batch: keeps the (chunk, 24, 24) temporaries small e
 TRANSLATIONS = np.diag([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
 
 
-def to_displacement_systems(model: StructuralModel, nodes: np.ndarray, blocks: np.ndarray) -> np.ndarray:
-    """Grid blocks (ne, k, k, 6, 6) in basic → Λ_aᵀ A_ab Λ_b in the grids' CD (Λ = diag(Tᵀ, Tᵀ))."""
+def to_displacement_systems(model: StructuralModel, nodes: np.ndarray, matrices: np.ndarray) -> np.ndarray:
+    """Element matrices (ne, 6k, 6k) in basic → Λᵀ A Λ in the grids' CD (Λ = blockdiag(Tᵀ, Tᵀ) per grid,
+    T with the CD axes as rows); only the elements that touch a grid with a CD other than basic."""
     axes = model.points.cd_axes[nodes]  # (ne, k, 3, 3)
     general = ~np.all(np.abs(axes - np.eye(3)) < 1e-15, axis=(1, 2, 3))
     if not np.any(general):
-        return blocks
+        return matrices
     sel = np.where(general)[0]
-    lam = np.zeros((len(sel), nodes.shape[1], 6, 6))
-    lam[:, :, :3, :3] = np.swapaxes(axes[sel], 2, 3)
-    lam[:, :, 3:, 3:] = lam[:, :, :3, :3]
-    out = blocks.copy()
-    out[sel] = np.swapaxes(lam, 2, 3)[:, :, None] @ blocks[sel] @ lam[:, None, :]
+    k = nodes.shape[1]
+    lam = np.zeros((len(sel), 6 * k, 6 * k))
+    for a in range(k):
+        for half in (0, 3):
+            rows = slice(6 * a + half, 6 * a + half + 3)
+            lam[:, rows, rows] = np.swapaxes(axes[sel, a], 1, 2)
+    out = matrices.copy()
+    out[sel] = np.swapaxes(lam, 1, 2) @ matrices[sel] @ lam
     return out
 
 
-def grid_blocks(matrices: np.ndarray) -> np.ndarray:
-    """(ne, 6k, 6k) element matrices → (ne, k, k, 6, 6) grid blocks."""
-    ne, size = matrices.shape[:2]
-    k = size // 6
-    return matrices.reshape(ne, k, 6, k, 6).transpose(0, 1, 3, 2, 4)
+@numba.njit(nogil=True, cache=True)
+def _scatter_blocks(data: np.ndarray, positions: np.ndarray, matrices: np.ndarray) -> None:
+    """data[positions[e, a, b]] += the 6x6 block (a, b) of element matrix e (compiled: one pass)."""
+    for e in range(positions.shape[0]):
+        for a in range(positions.shape[1]):
+            for b in range(positions.shape[2]):
+                p = positions[e, a, b]
+                for i in range(6):
+                    for j in range(6):
+                        data[p, i, j] += matrices[e, 6 * a + i, 6 * b + j]
 
 
 class BlockAssembler:
-    """Collects 6x6 blocks between grids and sums them into a sparse matrix over all DOFs."""
+    """Sums element matrices into a sparse matrix over all DOFs by 6x6 grid blocks: the block pattern
+    (every pair of grids that share an element) is fixed first from the elements' grids, then each batch
+    of element matrices is added into it in place, so that no array of all element blocks is ever held."""
 
-    def __init__(self, model: StructuralModel) -> None:
+    def __init__(self, model: StructuralModel, connectivity: list[np.ndarray]) -> None:
         self.model = model
-        self.rows: list[np.ndarray] = []
-        self.cols: list[np.ndarray] = []
-        self.blocks: list[np.ndarray] = []
+        self.n_points = len(model.points.ids)
+        keys = [self._pair_keys(nodes).ravel() for nodes in connectivity if len(nodes)]
+        self._keys = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
+        self._data = np.zeros((len(self._keys), 6, 6))
 
-    def add(self, nodes: np.ndarray, blocks: np.ndarray) -> None:
-        """Element blocks (ne, k, k, 6, 6) in basic between the grids ``nodes`` (ne, k)."""
-        blocks = to_displacement_systems(self.model, nodes, blocks)
-        k = nodes.shape[1]
-        self.rows.append(np.repeat(nodes, k, axis=1).ravel())
-        self.cols.append(np.tile(nodes, (1, k)).ravel())
-        self.blocks.append(blocks.reshape(-1, 36))
+    def _pair_keys(self, nodes: np.ndarray) -> np.ndarray:
+        """(ne, k, k) keys row grid × n_points + column grid of an element's blocks."""
+        nodes = np.asarray(nodes, dtype=np.int64)
+        return nodes[:, :, None] * self.n_points + nodes[:, None, :]
+
+    def add(self, nodes: np.ndarray, matrices: np.ndarray) -> None:
+        """Element matrices (ne, 6k, 6k) in basic between the grids ``nodes`` (ne, k), given at creation."""
+        if not len(nodes):
+            return
+        keys = self._pair_keys(nodes)
+        positions = np.searchsorted(self._keys, keys)
+        if np.any(positions >= len(self._keys)) or np.any(self._keys[np.minimum(positions, len(self._keys) - 1)]
+                                                          != keys):
+            raise ValueError("BlockAssembler.add: elements whose grids were not given at creation")
+        matrices = to_displacement_systems(self.model, nodes, np.ascontiguousarray(matrices, dtype=float))
+        _scatter_blocks(self._data, positions, matrices)
 
     def matrix(self) -> sp.csr_matrix:
         points = self.model.points
-        n_points = len(points.ids)
-        if not self.rows:
-            return sp.csr_matrix((points.n_dof, points.n_dof))
-        keys = np.concatenate(self.rows) * n_points + np.concatenate(self.cols)
-        order = np.argsort(keys)
-        keys = keys[order]
-        starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
-        # sum the blocks of each (row, column) pair: a 0/1 sparse matrix times all blocks (n_blocks, 36)
-        summing = sp.csr_matrix((np.ones(len(keys)), order, np.r_[starts, len(keys)]),
-                                shape=(len(starts), len(keys)))
-        data = (summing @ np.concatenate(self.blocks)).reshape(-1, 6, 6)
-        unique = keys[starts]
-        row, col = unique // n_points, unique % n_points
-        indptr = np.searchsorted(row, np.arange(n_points + 1))
-        full = sp.bsr_matrix((data, col, indptr), shape=(6 * n_points, 6 * n_points)).tocsr()
+        row, col = self._keys // self.n_points, self._keys % self.n_points
+        indptr = np.searchsorted(row, np.arange(self.n_points + 1))
+        full = sp.bsr_matrix((self._data, col, indptr), shape=(6 * self.n_points, 6 * self.n_points)).tocsr()
         return select_point_dofs(points, full)
 
 
@@ -93,13 +103,13 @@ def select_point_dofs(points, matrix: sp.spmatrix) -> sp.csr_matrix:
 
 def stiffness_matrix(model: StructuralModel, incompatible_modes: bool = True) -> sp.csr_matrix:
     """K over all DOFs (before constraints): shells, beams, springs and GENELs."""
-    blocks = BlockAssembler(model)
-    shells, xyz = model.shells, model.points.xyz
+    shells, beams, xyz = model.shells, model.beams, model.points.xyz
+    blocks = BlockAssembler(model, [shells.nodes, beams.nodes])
     for start in range(0, len(shells.ids), CHUNK):
         part = shell_subset(shells, slice(start, start + CHUNK))
-        blocks.add(part.nodes, grid_blocks(shell_stiffness(part, xyz, incompatible_modes)))
-    if len(model.beams.ids):
-        blocks.add(model.beams.nodes, grid_blocks(beam_matrices(model.beams, xyz, model.coupled_mass)[0]))
+        blocks.add(part.nodes, shell_stiffness(part, xyz, incompatible_modes))
+    if len(beams.ids):
+        blocks.add(beams.nodes, beam_matrices(beams, xyz, model.coupled_mass)[0])
     springs = model.springs
     scalar = ([], [], [])
     _scalar_pairs(springs.dofs, springs.stiffness, *scalar)
@@ -107,22 +117,22 @@ def stiffness_matrix(model: StructuralModel, incompatible_modes: bool = True) ->
         scalar[0].append(np.repeat(dofs, len(dofs)))
         scalar[1].append(np.tile(dofs, len(dofs)))
         scalar[2].append(matrix.ravel())
-    return (blocks.matrix() + _coo(scalar, model.points.n_dof)).tocsr()
+    return _plus_scalars(blocks.matrix(), scalar, model.points.n_dof)
 
 
 def mass_matrix(model: StructuralModel) -> sp.csr_matrix:
     """M over all DOFs (before constraints), PARAM,WTMASS applied: shells (a translational pattern
     expanded by a Kronecker product), beams, point and scalar masses."""
     points, xyz = model.points, model.points.xyz
-    blocks = BlockAssembler(model)
-    if len(model.beams.ids):
-        blocks.add(model.beams.nodes, grid_blocks(beam_matrices(model.beams, xyz, model.coupled_mass)[1]))
-    masses = model.masses
+    beams, masses = model.beams, model.masses
+    blocks = BlockAssembler(model, [beams.nodes, masses.node[:, None]])
+    if len(beams.ids):
+        blocks.add(beams.nodes, beam_matrices(beams, xyz, model.coupled_mass)[1])
     if len(masses.ids):
-        blocks.add(masses.node[:, None], masses.matrix[:, None, None])
+        blocks.add(masses.node[:, None], masses.matrix)
     scalar = ([], [], [])
     _scalar_pairs(masses.scalar_dofs, masses.scalar_values, *scalar)
-    mass = blocks.matrix() + _coo(scalar, points.n_dof)
+    mass = _plus_scalars(blocks.matrix(), scalar, points.n_dof)
     shells = model.shells
     if len(shells.ids):
         pattern = shell_mass(shells, xyz, model.coupled_mass)
@@ -147,11 +157,13 @@ def _scalar_pairs(pairs: np.ndarray, values: np.ndarray, rows: list, cols: list,
         vals.append(sign * values[keep])
 
 
-def _coo(parts: tuple[list, list, list], n: int) -> sp.csr_matrix:
+def _plus_scalars(matrix: sp.csr_matrix, parts: tuple[list, list, list], n: int) -> sp.csr_matrix:
+    """matrix + the scalar entries (rows, columns, values) collected in ``parts``."""
     rows, cols, vals = parts
-    if not rows:
-        return sp.csr_matrix((n, n))
-    return sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
+    if not rows or not sum(len(v) for v in vals):
+        return matrix
+    scalars = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    return (matrix + scalars.tocsr()).tocsr()
 
 
 def shell_subset(shells: Shells, sel: slice | np.ndarray) -> Shells:

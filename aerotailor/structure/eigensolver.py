@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
+import numba
 import numpy as np
 import scipy.linalg as la
 import scipy.linalg.blas as blas
@@ -51,28 +52,80 @@ def _superlu(matrix: sp.spmatrix) -> Solver:
     return solve
 
 
-def _upper_with_diagonal(matrix: sp.spmatrix) -> sp.csr_matrix:
-    """The upper triangle in CSR, sorted, every diagonal entry stored (PARDISO wants them, zero or not)."""
-    upper = sp.triu(matrix, format="coo")
-    n = matrix.shape[0]
-    upper = sp.csr_matrix((np.r_[upper.data, np.zeros(n)], (np.r_[upper.row, np.arange(n)],
-                                                             np.r_[upper.col, np.arange(n)])), shape=(n, n))
-    upper.sort_indices()
-    return upper
+@numba.njit(nogil=True, cache=True)
+def _merge_upper(n: int, a_ptr: np.ndarray, a_idx: np.ndarray, a_val: np.ndarray, b_ptr: np.ndarray,
+                 b_idx: np.ndarray, b_val: np.ndarray, factor: float, count_only: bool, out_ptr: np.ndarray,
+                 out_idx: np.ndarray, out_val: np.ndarray) -> None:
+    """Row by row, the merge of two sorted CSR rows A + factor·B at and right of the diagonal, the
+    diagonal stored even if zero: first the counts (``count_only``), then the entries."""
+    for row in range(n):
+        i, j = a_ptr[row], b_ptr[row]
+        while i < a_ptr[row + 1] and a_idx[i] < row:
+            i += 1
+        while j < b_ptr[row + 1] and b_idx[j] < row:
+            j += 1
+        at = out_ptr[row]
+        count = 0
+        diagonal = False
+        while i < a_ptr[row + 1] or j < b_ptr[row + 1]:
+            col_a = a_idx[i] if i < a_ptr[row + 1] else n
+            col_b = b_idx[j] if j < b_ptr[row + 1] else n
+            col = min(col_a, col_b)
+            if not diagonal and col > row:  # the diagonal is missing from both rows: a stored zero
+                if not count_only:
+                    out_idx[at + count], out_val[at + count] = row, 0.0
+                count += 1
+            diagonal = True
+            value = 0.0
+            if col_a == col:
+                value += a_val[i]
+                i += 1
+            if col_b == col:
+                value += factor * b_val[j]
+                j += 1
+            if not count_only:
+                out_idx[at + count], out_val[at + count] = col, value
+            count += 1
+        if not diagonal:
+            if not count_only:
+                out_idx[at + count], out_val[at + count] = row, 0.0
+            count += 1
+        if count_only:
+            out_ptr[row + 1] = count
 
 
-def factorize(matrix: sp.spmatrix, source: str, sigma: float) -> Solver:
-    """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM."""
+def shifted_upper(stiffness: sp.spmatrix, mass: sp.spmatrix | None = None, shift: float = 0.0) -> sp.csr_matrix:
+    """The upper triangle of K − shift·M in CSR, sorted, every diagonal entry stored (PARDISO wants them,
+    zero or not): one compiled merge of the two matrices' rows, no intermediate of their size."""
+    n = stiffness.shape[0]
+    a = sp.csr_matrix(stiffness)
+    b = sp.csr_matrix(mass) if mass is not None else sp.csr_matrix((n, n))
+    for matrix in (a, b):
+        if not matrix.has_sorted_indices:
+            matrix.sort_indices()
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    args = (n, a.indptr, a.indices, a.data, b.indptr, b.indices, b.data, -float(shift))
+    _merge_upper(*args, True, indptr, np.zeros(0, np.int32), np.zeros(0))
+    np.cumsum(indptr, out=indptr)
+    indices, data = np.empty(indptr[-1], dtype=np.int32), np.empty(indptr[-1])
+    _merge_upper(*args, False, indptr, indices, data)
+    return sp.csr_matrix((data, indices, indptr), shape=(n, n))
+
+
+def factorize(matrix: sp.spmatrix, source: str, sigma: float, mass: sp.spmatrix | None = None) -> Solver:
+    """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM (``matrix`` is K − σM,
+    or K when ``mass`` is given)."""
     if USE_PARDISO:
         try:
-            factor = Pardiso(_upper_with_diagonal(matrix), 2)
+            factor = Pardiso(shifted_upper(matrix, mass, sigma if mass is not None else 0.0), 2)
             factor.factor()
         except PardisoError as exc:
             raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "
                              "without mass, or negative stiffness or mass") from None
         return factor.solve
+    shifted = matrix - sigma * mass if mass is not None else matrix
     try:
-        return _superlu(matrix)
+        return _superlu(shifted)
     except RuntimeError as exc:
         raise EigenError(f"{source}: K − σM is singular at σ = {sigma:.4g} ({exc}): a mechanism without mass?") \
             from None
@@ -83,7 +136,7 @@ def factorize_indefinite(matrix: sp.spmatrix, source: str) -> Solver:
     pivots, SuperLU where PARDISO is absent."""
     if USE_PARDISO:
         try:
-            factor = Pardiso(_upper_with_diagonal(matrix), -2)
+            factor = Pardiso(shifted_upper(matrix), -2)
             factor.factor()
         except PardisoError as exc:
             raise EigenError(f"{source}: the symmetric system is singular ({exc})") from None

@@ -67,7 +67,7 @@ def solve_eigen(k_ff: sp.spmatrix, m_ff: sp.spmatrix, n_modes: int, source: str 
         vectors = la.solve_triangular(chol.T, y[:, order], lower=False)
         vectors /= np.sqrt(np.einsum("im,im->m", vectors, m_ff @ vectors))
         return sigma + 1.0 / mu[order], vectors
-    solve = factorize((k_ff - sigma * m_ff).tocsr(), source, sigma)
+    solve = factorize(k_ff, source, sigma, mass=m_ff)
     return block_lanczos(solve, m_ff, n_modes, sigma, source, tol=tolerance)
 
 

@@ -34,6 +34,7 @@ _ERRORS = {-1: "input inconsistent", -2: "not enough memory", -3: "reordering pr
            -6: "reordering failed", -7: "diagonal matrix is singular", -8: "32-bit integer overflow",
            -9: "not enough memory for the out-of-core solver", -10: "cannot open the out-of-core files",
            -11: "out-of-core read/write error"}
+DENSE_ROW = 10.0  # a row longer than this many times the median makes the ordering minimum degree
 _PHASES = {11: "analysis", 22: "factorisation", 33: "solve", -1: "release"}
 _INT = ctypes.POINTER(ctypes.c_int32)
 _DOUBLE = ctypes.POINTER(ctypes.c_double)
@@ -73,8 +74,13 @@ class Pardiso:
     −2: symmetric indefinite (LDLᵀ with Bunch-Kaufman 1x1/2x2 pivots after symmetric scaling and weighted
     matching, iparm(11) = iparm(13) = 1, as MKL advises for saddle-point systems: without the matching
     PARDISO's pivots, confined to its supernodes, lost up to 1e-5 of the G18's mean-axis flexibility at
-    its tail). Parallel nested-dissection ordering (iparm(2) = 3). Analysis once per pattern, then
-    :meth:`factor` for each set of values on it."""
+    its tail). Analysis once per pattern, then :meth:`factor` for each set of values on it.
+
+    Ordering (iparm(2)): METIS nested dissection (parallel, 3) unless some rows are dense, as the
+    eliminated interpolation spiders make them (a clique of all their grids), then minimum degree (0),
+    which sets dense rows aside. Measured: the 800k-DOF plate (27 entries in every row of the upper
+    triangle) 60 GFLOP of factorisation by nested dissection against 142 by minimum degree; the fine G18
+    (median 54, 7 000 rows above 200, up to 1 860) 271 against 141 GFLOP."""
 
     def __init__(self, upper: sp.csr_matrix, mtype: int) -> None:
         if _LIBRARY is None:  # pragma: no cover - depends on the platform
@@ -86,7 +92,9 @@ class Pardiso:
         self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
         self._handle = np.zeros(64, dtype=np.int64)
         self.iparm = np.zeros(64, dtype=np.int32)
-        self.iparm[[0, 1]] = 1, 3  # own parameters (the others 0); nested dissection (parallel)
+        lengths = np.diff(upper.indptr)
+        dense_rows = self.n > 0 and lengths.max() > DENSE_ROW * max(np.median(lengths), 1.0)
+        self.iparm[[0, 1]] = 1, (0 if dense_rows else 3)  # own parameters (the others 0); the ordering
         if mtype == -2:
             self.iparm[[10, 12, 20]] = 1, 1, 1  # scaling, matching, Bunch-Kaufman pivots
         self._finalizer = weakref.finalize(self, _release, self._handle, mtype, self.iparm)

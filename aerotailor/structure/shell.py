@@ -120,6 +120,15 @@ def _jacobian(local: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> np.ndarra
     return np.stack([dxi @ local, deta @ local], axis=1)
 
 
+def _det_inv(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """det J and J⁻¹ of 2x2 stacks in closed form (numpy's batched LAPACK is 10x slower for 2x2)."""
+    det = jac[:, 0, 0] * jac[:, 1, 1] - jac[:, 0, 1] * jac[:, 1, 0]
+    inv = np.empty_like(jac)
+    inv[:, 0, 0], inv[:, 1, 1] = jac[:, 1, 1] / det, jac[:, 0, 0] / det
+    inv[:, 0, 1], inv[:, 1, 0] = -jac[:, 0, 1] / det, -jac[:, 1, 0] / det
+    return det, inv
+
+
 def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np.ndarray,
                     incompatible_modes: bool = True) -> np.ndarray:
     """Element stiffness (ne, 24, 24) in the element system. Without the incompatible modes it is
@@ -133,8 +142,7 @@ def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: n
     # incompatible modes: evaluated with the centre Jacobian (Taylor's QM6 correction)
     _, dxi0, deta0 = shape(0.0, 0.0)
     j0 = _jacobian(local, dxi0, deta0)
-    det0 = np.linalg.det(j0)
-    j0inv = np.linalg.inv(j0)
+    det0, j0inv = _det_inv(j0)
     shear_tying = _mitc4_tying(local)
     ratio = shells.thickness_ratio
     t_mean = ratio.mean(axis=1)
@@ -147,8 +155,7 @@ def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: n
     for g, (xi, eta) in enumerate((xi, eta) for xi in GAUSS for eta in GAUSS):
         n, dxi, deta = shape(xi, eta)
         jac = _jacobian(local, dxi, deta)
-        det = np.linalg.det(jac)
-        jinv = np.linalg.inv(jac)
+        det, jinv = _det_inv(jac)
         dndx = jinv[:, :, 0, None] * dxi + jinv[:, :, 1, None] * deta  # (ne, 2, 4): ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
         dx, dy = dndx[:, 0], dndx[:, 1]
         b = strain[:, 6 * g:6 * g + 6]
@@ -213,7 +220,7 @@ def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndar
     for xi in GAUSS:
         for eta in GAUSS:
             n, dxi, deta = shape(xi, eta)
-            det = np.linalg.det(_jacobian(local, dxi, deta))
+            det = _det_inv(_jacobian(local, dxi, deta))[0]
             mass += (per_area * det)[:, None, None] * np.outer(n, n)
     if not coupled_mass:
         lumped = mass.sum(axis=2)
