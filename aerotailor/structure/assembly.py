@@ -65,7 +65,8 @@ class BlockAssembler:
         self.n_points = len(model.points.ids)
         keys = [self._pair_keys(nodes).ravel() for nodes in connectivity if len(nodes)]
         self._keys = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
-        self._data = np.zeros((len(self._keys), 6, 6))
+        self._data = np.empty((len(self._keys), 6, 6))
+        self._data.fill(0.0)  # touched in order now, not page by page in the scatter's order
 
     def _pair_keys(self, nodes: np.ndarray) -> np.ndarray:
         """(ne, k, k) keys row grid × n_points + column grid of an element's blocks."""
@@ -89,6 +90,7 @@ class BlockAssembler:
         row, col = self._keys // self.n_points, self._keys % self.n_points
         indptr = np.searchsorted(row, np.arange(self.n_points + 1))
         full = sp.bsr_matrix((self._data, col, indptr), shape=(6 * self.n_points, 6 * self.n_points)).tocsr()
+        full.eliminate_zeros()  # the zeros inside the 6x6 blocks (half of a flat plate's entries)
         return select_point_dofs(points, full)
 
 

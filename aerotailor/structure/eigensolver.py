@@ -2,11 +2,12 @@
 
 With the shift σ < 0 the matrix K − σM is positive definite even for a free-free K, and the operator
 T = (K − σM)⁻¹ M is self-adjoint in the M inner product with eigenvalues θ = 1 / (λ − σ): the lowest λ
-are the largest θ. A block Krylov basis V (Vᵀ M V = I) of T is built with full (two-pass block
-Gram-Schmidt) reorthogonalisation, so that every step solves p right-hand sides at once (one sweep
-through the factor for all of them, Level-3 BLAS); the projected matrix H = Vᵀ M T V gives the Ritz
-pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖ with B_j the last subdiagonal block
-(Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC Nastran's EIGRL).
+are the largest θ. A block Krylov basis V (Vᵀ M V = I) of T is built with full reorthogonalisation
+(block Gram-Schmidt in place, see :func:`_m_orthonormalize`), so that every step solves p right-hand
+sides at once (one sweep through the factor for all of them, Level-3 BLAS); the projected matrix
+H = Vᵀ M T V gives the Ritz pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖ with B_j the last
+subdiagonal block (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC
+Nastran's EIGRL).
 When the basis reaches its size limit the best p Ritz vectors restart it.
 
 The factorisation is PARDISO (Intel MKL, :mod:`aerotailor.structure.pardiso`, symmetric positive definite)
