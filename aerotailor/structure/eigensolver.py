@@ -284,34 +284,44 @@ def _normalize_deflating(block: np.ndarray, mass_block: np.ndarray, apply_mass: 
     return r
 
 
+SEMI_ORTHOGONAL = 1e-8  # ≈ √ε: a basis orthogonal to this keeps the Ritz values exact (Simon 1984)
+
+
 def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: MassOperator, basis: np.ndarray,
                       rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Orthogonalise the rows of ``block`` (p × n, C order, overwritten by Q) against the M-orthonormal
     rows of ``basis`` and M-orthonormalise them: block = Cᵀ V + Rᵀ Q; ``mass_block`` receives Q M.
-    Returns C and R. Block classical Gram-Schmidt with Cholesky QR, in passes: first against the last two
-    blocks (where the Lanczos recurrence T V_j = V_(j−1) B_(j−1)ᵀ + V_j A_j + V_(j+1) B_j puts all of the
-    new block's projection in exact arithmetic), then against the whole basis (what rounding left,
-    mostly along converged Ritz vectors), and once more while that pass still removed a cosine above
-    0.1, so that Q is orthogonal to working precision ("twice is enough", Giraud et al., Numer. Math. 101
-    (2005) 87); each pass ends with a Cholesky QR of the block, two or more of them make CholQR2."""
+    Returns C and R. Block classical Gram-Schmidt with Cholesky QR: first against the last two blocks
+    (where the Lanczos recurrence T V_j = V_(j−1) B_(j−1)ᵀ + V_j A_j + V_(j+1) B_j puts all of the new
+    block's projection in exact arithmetic); then the cosines against the whole basis and within the
+    block are measured, and while any exceeds √ε (what rounding left, mostly along converged Ritz
+    vectors) a full pass removes them and the block is Cholesky-QR'd again (at most three times; "twice
+    is enough", Giraud et al., Numer. Math. 101 (2005) 87). Below √ε the basis is semi-orthogonal,
+    which keeps the Ritz values exact (Simon, Math. Comp. 42 (1984) 115); in the G18's and the plate's
+    runs that is every step after the second (cosines ~3e-12 left by the local pass), so the second
+    subtraction and Cholesky QR are skipped there."""
     size, p = basis.shape[0], block.shape[0]
     coefficients = np.zeros((size, p))
     r = np.eye(p)
     apply_mass(block, out=mass_block)
-    passes = [slice(max(0, size - 2 * p), size), slice(0, size)]
-    full_passes = 0
-    while passes:
-        rows = passes.pop(0)
-        full_passes += rows.start == 0
-        c = _subtract_projection(block, basis[rows], mass_block)
+    rows = slice(max(0, size - 2 * p), size)
+    for full_pass in range(4):
+        if full_pass:
+            rows = slice(0, size)
+            c = basis @ mass_block.T
+            gram = block @ mass_block.T
+            if max(np.abs(c).max(initial=0.0), np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 3:
+                break
+            if len(basis):
+                blas.dgemm(-1.0, basis.T, c, beta=1.0, c=block.T, overwrite_c=True)
+        else:
+            c = _subtract_projection(block, basis[rows], mass_block)
         apply_mass(block, out=mass_block)
         step = _normalize(block, mass_block)
         if step is None:
             step = _normalize_deflating(block, mass_block, apply_mass, basis, rng)
         coefficients[rows] += c @ r  # block_k = C_kᵀ V + R_kᵀ block_(k+1): accumulate both
         r = step @ r
-        if not passes and size and np.abs(c).max() > 0.1 and full_passes < 4:
-            passes.append(slice(0, size))
     return coefficients, r
 
 
