@@ -11,7 +11,6 @@ factor is garbage-collected (pypardiso never releases it). Phases: 11 ordering a
 from __future__ import annotations
 
 import ctypes
-import os
 import weakref
 
 import numpy as np
@@ -20,10 +19,7 @@ import scipy.sparse as sp
 try:  # MKL's x86-64 wheels; where they are absent the callers fall back to SuperLU
     import pypardiso
 
-    # pypardiso looks for MKL's library by searching the whole environment (0.2 s) unless PYPARDISO_MKL_RT
-    # names it: search once
-    os.environ.setdefault("PYPARDISO_MKL_RT", pypardiso.PyPardisoSolver().libmkl._name)
-    _LIBRARY = pypardiso.PyPardisoSolver().libmkl
+    _LIBRARY = pypardiso.PyPardisoSolver().libmkl  # pypardiso's search of the environment for mkl_rt
 except ImportError:  # pragma: no cover - depends on the platform
     _LIBRARY = None
 
@@ -108,11 +104,6 @@ class Pardiso:
         if data is not None:
             self._data = np.ascontiguousarray(data, dtype=np.float64)
         self._run(22, np.zeros(1), np.zeros(1))
-
-    @property
-    def perturbed_pivots(self) -> int:
-        """Pivots PARDISO perturbed in the last factorisation (iparm(14)): a (nearly) singular matrix."""
-        return int(self.iparm[13])
 
     def solve(self, rhs: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """A⁻¹ rhs for rhs of shape (n,) or (n, p); written into ``out`` (column-major, the shape of rhs)
