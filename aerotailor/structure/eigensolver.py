@@ -305,12 +305,12 @@ def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: Mas
     r = np.eye(p)
     apply_mass(block, out=mass_block)
     rows = slice(max(0, size - 2 * p), size)
-    for full_pass in range(4):
+    for full_pass in range(5):  # the local pass, then up to three full ones
         if full_pass:
             rows = slice(0, size)
             c = basis @ mass_block.T
             gram = block @ mass_block.T
-            if max(np.abs(c).max(initial=0.0), np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 3:
+            if max(np.abs(c).max(initial=0.0), np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 4:
                 break
             if len(basis):
                 blas.dgemm(-1.0, basis.T, c, beta=1.0, c=block.T, overwrite_c=True)
