@@ -32,7 +32,6 @@ def _against_mystran(deck: Path, folder: Path) -> dict:
     from aerotailor.nastran.mystran import rbe3_as_rbe2, run_mystran
 
     model = rbe3_as_rbe2(read_bdf(str(deck), debug=None))
-    model.methods.clear()
     variant = write_deck(model, folder / "variant" / "glider.bdf", n_modes=32)
     del model
     start = time.perf_counter()  # MYSTRAN first: at 843k DOF it needs some 16 GB of this machine's 24

@@ -32,3 +32,15 @@ def test_a_read_deck_written_again_keeps_one_sol_line(tmp_path) -> None:
     assert second.read_text().count("SOL 103") == 1
     np.testing.assert_allclose(normal_modes(read_structure(second)).frequencies_hz,
                                normal_modes(read_structure(first)).frequencies_hz, rtol=1e-12)
+
+
+def test_n_modes_sets_the_decks_own_method(tmp_path) -> None:
+    """A deck that has an EIGRL gets its ND from ``n_modes``; without ``n_modes`` its own ND stays."""
+    deck = new_deck(coupled_mass=False)
+    spc_id = stiffened_composite_panel(deck)
+    first = load_bdf(write_deck(deck, tmp_path / "first.bdf", n_modes=7, spc_id=spc_id))
+    assert [m.nd for m in first.methods.values()] == [7]
+    kept = load_bdf(write_deck(first, tmp_path / "kept.bdf", spc_id=spc_id))
+    assert [m.nd for m in kept.methods.values()] == [7]
+    changed = write_deck(kept, tmp_path / "changed.bdf", n_modes=5, spc_id=spc_id)
+    assert len(normal_modes(read_structure(changed)).frequencies_hz) == 5

@@ -12,14 +12,17 @@ from pyNastran.bdf.bdf import BDF
 from pyNastran.bdf.case_control_deck import CaseControlDeck
 
 
-def write_deck(model: BDF, path: str | Path, n_modes: int = 20, spc_id: int | None = None,
+def write_deck(model: BDF, path: str | Path, n_modes: int | None = None, spc_id: int | None = None,
                title: str = "aerotailor") -> Path:
-    """Write ``model`` as a SOL 103 deck with METHOD → an EIGRL for ``n_modes`` (added when the model
-    has none) and SPC → ``spc_id``; atomically (a temporary file renamed into place)."""
+    """Write ``model`` as a SOL 103 deck with METHOD → its first EIGRL/EIGR and SPC → ``spc_id``;
+    atomically (a temporary file renamed into place). ``n_modes`` sets that method's ND (an EIGRL is added
+    when the model has none: ND = ``n_modes``, or 20); without it the model's own ND stays."""
     path = Path(path)
     if not model.methods:
-        model.add_eigrl(sid=max(model.methods, default=0) + 1, nd=n_modes)
+        model.add_eigrl(sid=1, nd=n_modes or 20)
     method = min(model.methods)
+    if n_modes is not None:
+        model.methods[method].nd = n_modes
     model.sol = 103
     model.sol_iline = None  # a deck read from a file would get its SOL line a second time
     model.punch = False  # a whole deck, not bulk data alone
