@@ -226,12 +226,17 @@ class MassOperator:
         return out
 
 
-def _subtract_projection(block: np.ndarray, basis: np.ndarray, mass_block: np.ndarray) -> np.ndarray:
-    """block ← block − Cᵀ V with C = V M blockᵀ (V the rows of ``basis``), in place (one GEMM into the
-    block's own memory: no temporary of the block's size); returns C."""
-    coefficients = basis @ mass_block.T
+def _remove(block: np.ndarray, basis: np.ndarray, coefficients: np.ndarray) -> None:
+    """block ← block − Cᵀ V (V the rows of ``basis``), in place: one GEMM into the block's own memory, no
+    temporary of the block's size."""
     if len(basis):
         blas.dgemm(-1.0, basis.T, coefficients, beta=1.0, c=block.T, overwrite_c=True)
+
+
+def _subtract_projection(block: np.ndarray, basis: np.ndarray, mass_block: np.ndarray) -> np.ndarray:
+    """block ← block − Cᵀ V with C = V M blockᵀ, in place; returns C."""
+    coefficients = basis @ mass_block.T
+    _remove(block, basis, coefficients)
     return coefficients
 
 
@@ -312,8 +317,7 @@ def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: Mas
             gram = block @ mass_block.T
             if max(np.abs(c).max(initial=0.0), np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 4:
                 break
-            if len(basis):
-                blas.dgemm(-1.0, basis.T, c, beta=1.0, c=block.T, overwrite_c=True)
+            _remove(block, basis, c)
         else:
             c = _subtract_projection(block, basis[rows], mass_block)
         apply_mass(block, out=mass_block)

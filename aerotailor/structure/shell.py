@@ -120,9 +120,14 @@ def _jacobian(local: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> np.ndarra
     return np.stack([dxi @ local, deta @ local], axis=1)
 
 
+def _det(jac: np.ndarray) -> np.ndarray:
+    """det J of 2x2 stacks in closed form."""
+    return jac[:, 0, 0] * jac[:, 1, 1] - jac[:, 0, 1] * jac[:, 1, 0]
+
+
 def _det_inv(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """det J and J⁻¹ of 2x2 stacks in closed form (numpy's batched LAPACK is 10x slower for 2x2)."""
-    det = jac[:, 0, 0] * jac[:, 1, 1] - jac[:, 0, 1] * jac[:, 1, 0]
+    det = _det(jac)
     inv = np.empty_like(jac)
     inv[:, 0, 0], inv[:, 1, 1] = jac[:, 1, 1] / det, jac[:, 0, 0] / det
     inv[:, 0, 1], inv[:, 1, 0] = -jac[:, 0, 1] / det, -jac[:, 1, 0] / det
@@ -220,7 +225,7 @@ def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndar
     for xi in GAUSS:
         for eta in GAUSS:
             n, dxi, deta = shape(xi, eta)
-            det = _det_inv(_jacobian(local, dxi, deta))[0]
+            det = _det(_jacobian(local, dxi, deta))
             mass += (per_area * det)[:, None, None] * np.outer(n, n)
     if not coupled_mass:
         lumped = mass.sum(axis=2)
