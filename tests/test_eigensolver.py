@@ -117,6 +117,32 @@ def test_mass_operator_with_off_diagonal_terms():
     np.testing.assert_allclose(out, rows @ mass.toarray(), rtol=1e-13, atol=1e-13)
 
 
+@pytest.mark.parametrize(("tilt", "left"), [(1e-12, 1e-11), (1e-5, 1e-14), (0.3, 1e-14)])
+def test_gram_schmidt_step_leaves_an_m_orthonormal_basis(tilt, left):
+    """One block against a basis of 3 M-orthonormal blocks, the block tilted towards the basis by
+    ``tilt``: below √ε no full pass, and the tilt towards the first block (outside the local pass) is
+    left, as semi-orthogonality allows; below ONE_PASS one unmeasured full pass; above, measured passes:
+    then M-orthonormal to rounding. block = Cᵀ V + Rᵀ Q holds in every case."""
+    rng = np.random.default_rng(11)
+    n, p = 400, 4
+    mass = sp.diags(rng.random(n) + 0.5).tocsr()
+    apply_mass = eigensolver.MassOperator(mass)
+    stack = rng.standard_normal((4 * p, n))
+    q, _ = np.linalg.qr(np.sqrt(mass.diagonal())[:, None] * stack[:3 * p].T)
+    stack[:3 * p] = (q / np.sqrt(mass.diagonal())[:, None]).T  # M-orthonormal rows
+    fresh, _ = np.linalg.qr(np.sqrt(mass.diagonal())[:, None] * rng.standard_normal((n, p)))
+    fresh = (fresh / np.sqrt(mass.diagonal())[:, None]).T
+    fresh -= (fresh @ mass @ stack[:3 * p].T) @ stack[:3 * p]
+    stack[3 * p:] = fresh + tilt * rng.standard_normal((p, 3 * p)) @ stack[:3 * p]
+    original = stack[3 * p:].copy()
+    mass_block = np.empty((p, n))
+    coefficients, r = eigensolver._m_orthonormalize(stack, mass_block, apply_mass, rng)
+    gram = stack @ mass @ stack.T
+    np.testing.assert_allclose(gram, np.eye(4 * p), atol=left)
+    np.testing.assert_allclose(coefficients.T @ stack[:3 * p] + r.T @ stack[3 * p:], original, atol=1e-13)
+    np.testing.assert_allclose(mass_block, stack[3 * p:] @ mass, atol=1e-14)
+
+
 @pytest.mark.parametrize("library", ["mkl", "scipy"])
 def test_row_major_blas_products(library, monkeypatch):
     """The Gram-Schmidt's in-place DGEMM and DTRSM on C-order blocks, through MKL and through the scipy

@@ -290,22 +290,26 @@ def _normalize_deflating(block: np.ndarray, mass_block: np.ndarray, apply_mass: 
 
 
 SEMI_ORTHOGONAL = 1e-8  # ≈ √ε: a basis orthogonal to this keeps the Ritz values exact (Simon 1984)
+ONE_PASS = 1e-3  # cosines up to this are removed to rounding by one pass, which then needs no measurement
 
 
-def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: MassOperator, basis: np.ndarray,
+def _m_orthonormalize(stack: np.ndarray, mass_block: np.ndarray, apply_mass: MassOperator,
                       rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Orthogonalise the rows of ``block`` (p × n, C order, overwritten by Q) against the M-orthonormal
-    rows of ``basis`` and M-orthonormalise them: block = Cᵀ V + Rᵀ Q; ``mass_block`` receives Q M.
-    Returns C and R. Block classical Gram-Schmidt with Cholesky QR: first against the last two blocks
-    (where the Lanczos recurrence T V_j = V_(j−1) B_(j−1)ᵀ + V_j A_j + V_(j+1) B_j puts all of the new
-    block's projection in exact arithmetic); then the cosines against the whole basis and within the
-    block are measured, and while any exceeds √ε (what rounding left, mostly along converged Ritz
-    vectors) a full pass removes them and the block is Cholesky-QR'd again (at most three times; "twice
-    is enough", Giraud et al., Numer. Math. 101 (2005) 87). Below √ε the basis is semi-orthogonal,
-    which keeps the Ritz values exact (Simon, Math. Comp. 42 (1984) 115); in the G18's and the plate's
-    runs that is every step after the second (cosines ~3e-12 left by the local pass), so the second
-    subtraction and Cholesky QR are skipped there."""
-    size, p = basis.shape[0], block.shape[0]
+    """Orthogonalise the block, the last p rows of ``stack`` (C order; p the rows of ``mass_block``),
+    against the M-orthonormal rows V above it and M-orthonormalise it in place: block = Cᵀ V + Rᵀ Q;
+    ``mass_block`` receives Q M. Returns C and R. Block classical Gram-Schmidt with Cholesky QR: first
+    against the last two blocks (where the Lanczos recurrence T V_j = V_(j−1) B_(j−1)ᵀ + V_j A_j +
+    V_(j+1) B_j puts all of the new block's projection in exact arithmetic); then the cosines against the
+    whole basis and within the block are measured (one product over the stack, V and the block at once),
+    and while any exceeds √ε (what rounding left, mostly along converged Ritz vectors) a full pass removes
+    them and the block is Cholesky-QR'd again (at most three times; "twice is enough", Giraud et al.,
+    Numer. Math. 101 (2005) 87). Cosines below ONE_PASS leave the block's norm as it was to 1e-6, and one
+    pass takes them to rounding (1e-15 to 3e-13 measured on the plate and the G18), so that pass is not
+    measured again. Below √ε the basis is semi-orthogonal, which keeps the Ritz values exact (Simon,
+    Math. Comp. 42 (1984) 115); on the plate and the G18 every other step needs the full pass."""
+    p = mass_block.shape[0]
+    size = stack.shape[0] - p
+    basis, block = stack[:size], stack[size:]
     coefficients = np.zeros((size, p))
     r = np.eye(p)
     apply_mass(block, out=mass_block)
@@ -313,9 +317,10 @@ def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: Mas
     for full_pass in range(5):  # the local pass, then up to three full ones
         if full_pass:
             rows = slice(0, size)
-            c = product(basis, mass_block, transpose_b=True)
-            gram = product(block, mass_block, transpose_b=True)
-            if max(np.abs(c).max(initial=0.0), np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 4:
+            cosines = product(stack, mass_block, transpose_b=True)
+            c, gram = cosines[:size], cosines[size:]
+            largest = np.abs(c).max(initial=0.0)
+            if max(largest, np.abs(gram - np.eye(p)).max()) <= SEMI_ORTHOGONAL or full_pass == 4:
                 break
             _remove(block, basis, c)
         else:
@@ -326,6 +331,8 @@ def _m_orthonormalize(block: np.ndarray, mass_block: np.ndarray, apply_mass: Mas
             step = _normalize_deflating(block, mass_block, apply_mass, basis, rng)
         coefficients[rows] += c @ r  # block_k = C_kᵀ V + R_kᵀ block_(k+1): accumulate both
         r = step @ r
+        if full_pass and largest <= ONE_PASS:
+            break
     return coefficients, r
 
 
@@ -347,14 +354,14 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
     mass_block = np.empty((p, n))  # M times the last block: the next solve's right-hand sides
     solves = 0
     while True:
-        _m_orthonormalize(basis[:p], mass_block, apply_mass, basis[:0], rng)
+        _m_orthonormalize(basis[:p], mass_block, apply_mass, rng)
         h = np.zeros((p * (max_blocks + 1), p * max_blocks))
         for step in range(max_blocks):
             size = p * (step + 1)
             block = basis[size:size + p]
             solve(mass_block.T, out=block.T)
             solves += 1
-            coefficients, r = _m_orthonormalize(block, mass_block, apply_mass, basis[:size], rng)
+            coefficients, r = _m_orthonormalize(basis[:size + p], mass_block, apply_mass, rng)
             h[:size, size - p:size] = coefficients
             h[size:size + p, size - p:size] = r
             theta, y = la.eigh(0.5 * (h[:size, :size] + h[:size, :size].T))
