@@ -22,6 +22,7 @@ no rotary inertia, as in Nastran.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from aerotailor.errors import InputError
@@ -234,16 +235,6 @@ def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndar
     return mass
 
 
-def rotate_blocks(matrices: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """Rᵀ A R with R = blockdiag(frame, ..., frame) (ne, 3k, 3k), done 3x3 block by block."""
-    ne, size = matrices.shape[:2]
-    k = size // 3
-    blocks = matrices.reshape(ne, k, 3, k, 3)
-    right = blocks @ frames[:, None, None]  # A R: every 3x3 block times the frame
-    left = np.swapaxes(frames, 1, 2)[:, None, None] @ np.swapaxes(right, 2, 3).reshape(ne, k, k, 3, 3)
-    return left.reshape(ne, k, k, 3, 3).transpose(0, 1, 3, 2, 4).reshape(ne, size, size)
-
-
 def _mitc4_tying(local: np.ndarray) -> list[np.ndarray]:
     """Covariant transverse shear rows (ne, 24) at the tying points A (0,−1), B (1,0), C (0,1), D (−1,0):
     A and C give γ_ξ = ∂w/∂ξ + x,ξ θy − y,ξ θx; B and D give γ_η likewise."""
@@ -268,9 +259,9 @@ def shell_stiffness(shells: Shells, xyz_basic: np.ndarray, incompatible_modes: b
     abd, shear = constitutive_in_element_axes(shells, phi)
     k_local = local_stiffness(shells, local, abd, shear, incompatible_modes)
     heights = np.einsum("enj,ej->en", xyz - xyz.mean(axis=1, keepdims=True), frames[:, 2])
-    if np.any(np.abs(heights) > 0):
-        k_local = warping_correction(k_local, heights)
-    return rotate_blocks(k_local, frames)
+    k_local = np.ascontiguousarray(k_local)
+    _offset_and_rotate(k_local, np.ascontiguousarray(frames), np.ascontiguousarray(heights))
+    return k_local
 
 
 def shell_mass(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool) -> np.ndarray:
@@ -279,19 +270,37 @@ def shell_mass(shells: Shells, xyz_basic: np.ndarray, coupled_mass: bool) -> np.
     return nodal_mass(shells, local, coupled_mass)
 
 
-def warping_correction(stiffness: np.ndarray, heights: np.ndarray) -> np.ndarray:
-    """Wᵀ K W for warped quadrilaterals: the flat element sits on the nodes projected onto the mean plane,
-    joined to the real nodes (heights h_i along the normal) by rigid offsets, u' = u − h θy, v' = v + h θx,
-    so that rigid-body motion of the real nodes strains nothing (MacNeal, Finite Elements, 1994, §9.6)."""
-    k = stiffness.copy()
-    for node in range(4):
-        h = heights[:, node, None]
-        u, v, rx, ry = 6 * node, 6 * node + 1, 6 * node + 3, 6 * node + 4
-        k[:, :, ry] -= h * k[:, :, u]  # K W: columns
-        k[:, :, rx] += h * k[:, :, v]
-    for node in range(4):
-        h = heights[:, node, None]
-        u, v, rx, ry = 6 * node, 6 * node + 1, 6 * node + 3, 6 * node + 4
-        k[:, ry, :] -= h * k[:, u, :]  # Wᵀ (K W): rows
-        k[:, rx, :] += h * k[:, v, :]
-    return k
+@numba.njit(nogil=True, cache=True)
+def _offset_and_rotate(matrices: np.ndarray, frames: np.ndarray, heights: np.ndarray) -> None:
+    """In place, element by element (ne, 24, 24): K ← Rᵀ Wᵀ K W R. W: the flat element sits on the nodes
+    projected onto its mean plane, joined to the real nodes (heights h_i along the normal) by rigid
+    offsets, u' = u − h θy, v' = v + h θx, so that rigid-body motion of a warped quadrilateral's real
+    nodes strains nothing (MacNeal, Finite Elements, 1994, §9.6); R = blockdiag(frame, ..., frame) turns
+    the element axes into basic, 3x3 block by block."""
+    size = matrices.shape[1]
+    product = np.empty((3, 3))
+    for e in range(matrices.shape[0]):
+        k = matrices[e]
+        for node in range(4):  # K W: columns (the u and v columns themselves do not change)
+            h = heights[e, node]
+            if h != 0.0:
+                for i in range(size):
+                    k[i, 6 * node + 4] -= h * k[i, 6 * node]
+                    k[i, 6 * node + 3] += h * k[i, 6 * node + 1]
+        for node in range(4):  # Wᵀ (K W): rows
+            h = heights[e, node]
+            if h != 0.0:
+                for j in range(size):
+                    k[6 * node + 4, j] -= h * k[6 * node, j]
+                    k[6 * node + 3, j] += h * k[6 * node + 1, j]
+        frame = frames[e]
+        for a in range(0, size, 3):
+            for b in range(0, size, 3):
+                for i in range(3):  # the block times the frame
+                    for j in range(3):
+                        product[i, j] = k[a + i, b] * frame[0, j] + k[a + i, b + 1] * frame[1, j] \
+                            + k[a + i, b + 2] * frame[2, j]
+                for i in range(3):  # the frame's transpose times that
+                    for j in range(3):
+                        k[a + i, b + j] = frame[0, i] * product[0, j] + frame[1, i] * product[1, j] \
+                            + frame[2, i] * product[2, j]
