@@ -217,3 +217,32 @@ def test_pardiso_refuses_more_entries_than_its_32_bit_interface_holds():
         pytest.skip("MKL is not installed here")
     with pytest.raises(pardiso.PardisoError, match="error -8, 32-bit integer overflow"):
         pardiso.Pardiso(SimpleNamespace(nnz=2**31, shape=(10**6, 10**6)), 2)
+
+
+def test_mkl_on_its_64_bit_interface_is_not_used():
+    """A process whose MKL already serves ILP64 (64-bit integers) would get wrong PARDISO calls from our
+    32-bit index arrays: the module warns and falls back to SuperLU and numpy, whose modes are right."""
+    if not eigensolver.USE_PARDISO:
+        pytest.skip("PARDISO is not installed here")
+    code = """
+import warnings
+import pypardiso
+pypardiso.PyPardisoSolver().libmkl.MKL_Set_Interface_Layer(1)  # ILP64, before our module asks
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    from aerotailor.structure import pardiso, mkl
+import numpy as np, scipy.sparse as sp
+from aerotailor.structure.modes import solve_eigen
+n = 3000  # above the dense limit: the sparse path
+exact = np.r_[1.0, 2.0, 3.0, 100.0 + np.arange(n - 3)]
+rotation = sp.identity(n, format="csr") + sp.diags(0.3 * np.ones(n - 1), 1) - sp.diags(0.3 * np.ones(n - 1), -1)
+k, m = rotation.T @ sp.diags(exact) @ rotation, rotation.T @ rotation  # the same spectrum, not diagonal
+values, _ = solve_eigen(k.tocsr(), m.tocsr(), 3)
+exact = exact[:3]
+print(mkl.LIBRARY is None, pardiso.AVAILABLE, [str(w.message)[:40] for w in caught], np.abs(values / exact - 1).max())
+"""
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")[0]
+    assert out.startswith("True False ['Intel MKL is on its ILP64 (64-bit intege']"), out
+    assert float(out.split()[-1]) < 1e-9

@@ -11,6 +11,7 @@ pool for both, and MKL's DGEMM is also faster here: Vᵀ-products of 320 × 839 
 from __future__ import annotations
 
 import ctypes
+import warnings
 
 import numpy as np
 import scipy.linalg.blas as blas
@@ -20,6 +21,13 @@ try:  # MKL's x86-64 wheels; where they are absent the callers fall back to nump
 
     LIBRARY = pypardiso.PyPardisoSolver().libmkl  # pypardiso's search of the environment for mkl_rt
 except ImportError:  # pragma: no cover - depends on the platform
+    LIBRARY = None
+# mkl_rt serves 32-bit (LP64) or 64-bit (ILP64) integers, chosen by the first call that asks (or by
+# MKL_INTERFACE_LAYER); every call here passes 32-bit ones, so ask for LP64, and where the process is
+# already on ILP64 do without MKL rather than hand it integers of the wrong size
+if LIBRARY is not None and LIBRARY.MKL_Set_Interface_Layer(0) != 0:
+    warnings.warn("Intel MKL is on its ILP64 (64-bit integer) interface in this process: PARDISO and the MKL "
+                  "products are not used (SuperLU and numpy instead, slower)", RuntimeWarning, stacklevel=1)
     LIBRARY = None
 
 _ROW_MAJOR, _NO_TRANS, _TRANS, _LEFT, _UPPER, _NON_UNIT = 101, 111, 112, 141, 121, 131
