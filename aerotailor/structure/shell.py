@@ -142,80 +142,125 @@ def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: n
 
     All strain rows of the element, 6 membrane-bending + 2 shear + 1 drilling at each of the 4 Gauss
     points, are stacked into one B (ne, 36, 24) and K = Bᵀ (W B) is a single batched product, W holding
-    the weighted constitutive blocks.
+    the weighted constitutive blocks; B, W B and the incompatible modes' terms are built element by
+    element in one compiled pass (:func:`_strain_rows`).
     """
     ne = len(local)
-    # incompatible modes: evaluated with the centre Jacobian (Taylor's QM6 correction)
-    _, dxi0, deta0 = shape(0.0, 0.0)
-    j0 = _jacobian(local, dxi0, deta0)
-    det0, j0inv = _det_inv(j0)
-    shear_tying = _mitc4_tying(local)
-    ratio = shells.thickness_ratio
-    t_mean = ratio.mean(axis=1)
-    a66 = abd[:, 2, 2]
     strain = np.zeros((ne, 36, 24))  # rows: 4 x (6 membrane-bending), 4 x (2 shear), 4 x (1 drilling)
     weighted = np.zeros((ne, 36, 24))  # W B, row by row
     inc_rows = np.zeros((ne, 24, 4))  # C B_inc det0 per Gauss point, against the membrane-bending rows
     k_cc = np.zeros((ne, 4, 4))
-    h = shear * t_mean[:, None, None]
-    for g, (xi, eta) in enumerate((xi, eta) for xi in GAUSS for eta in GAUSS):
-        n, dxi, deta = shape(xi, eta)
-        jac = _jacobian(local, dxi, deta)
-        det, jinv = _det_inv(jac)
-        dndx = jinv[:, :, 0, None] * dxi + jinv[:, :, 1, None] * deta  # (ne, 2, 4): ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
-        dx, dy = dndx[:, 0], dndx[:, 1]
-        b = strain[:, 6 * g:6 * g + 6]
-        b[:, 0, 0::6] = dx
-        b[:, 1, 1::6] = dy
-        b[:, 2, 0::6] = dy
-        b[:, 2, 1::6] = dx
-        b[:, 3, 4::6] = dx
-        b[:, 4, 3::6] = -dy
-        b[:, 5, 4::6] = dy
-        b[:, 5, 3::6] = -dx
-        # PSHELL corner thicknesses: membrane with the thickness at the Gauss point, the rest with the mean
-        t = ratio @ n
-        scale = np.empty((ne, 6, 6))
-        scale[:, :3, :3] = t[:, None, None]
-        scale[:, :3, 3:] = (t * t_mean)[:, None, None]
-        scale[:, 3:, :3] = (t * t_mean)[:, None, None]
-        scale[:, 3:, 3:] = (t_mean**3)[:, None, None]
-        c = abd * scale
-        weighted[:, 6 * g:6 * g + 6] = (c * det[:, None, None]) @ b
-        # MITC4 transverse shear: covariant strains interpolated from the tying points, then Cartesian
-        b_cov = 0.5 * np.stack([(1 - eta) * shear_tying[0] + (1 + eta) * shear_tying[2],
-                                (1 - xi) * shear_tying[3] + (1 + xi) * shear_tying[1]], axis=1)
-        b_s = jinv @ b_cov
-        strain[:, 24 + 2 * g:26 + 2 * g] = b_s
-        weighted[:, 24 + 2 * g:26 + 2 * g] = (h * det[:, None, None]) @ b_s
-        # drilling penalty
-        b_d = strain[:, 32 + g]
-        b_d[:, 5::6] = n
-        b_d[:, 1::6] -= 0.5 * dx
-        b_d[:, 0::6] += 0.5 * dy
-        gamma = DRILL_FACTOR * (a66 * t + abd[:, 5, 5] * t_mean**3 / np.maximum(det * 4.0, 1e-300))
-        weighted[:, 32 + g] = b_d * (gamma * det)[:, None]
-        if incompatible_modes:
-            # modes 1-ξ², 1-η² for u and v: α = [a_u1, a_u2, a_v1, a_v2]; B_inc scaled by det0/det
-            d_inc = np.array([-2 * xi, 0.0]), np.array([0.0, -2 * eta])  # ∂/∂ξ, ∂/∂η of the two modes
-            gx = j0inv[:, 0, 0, None] * d_inc[0] + j0inv[:, 0, 1, None] * d_inc[1]
-            gy = j0inv[:, 1, 0, None] * d_inc[0] + j0inv[:, 1, 1, None] * d_inc[1]
-            b_inc = np.zeros((ne, 6, 4))
-            b_inc[:, 0, 0:2] = gx
-            b_inc[:, 1, 2:4] = gy
-            b_inc[:, 2, 0:2] = gy
-            b_inc[:, 2, 2:4] = gx
-            c_inc = c @ b_inc
-            k_cc += np.swapaxes(b_inc, 1, 2) @ c_inc * (det0 * det0 / det)[:, None, None]
-            inc_rows[:, 6 * g:6 * g + 6] = c_inc * det0[:, None, None]
+    quads = ~shells.is_tria & incompatible_modes
+    _strain_rows(np.ascontiguousarray(local), np.ascontiguousarray(abd), np.ascontiguousarray(shear),
+                 np.ascontiguousarray(shells.thickness_ratio), quads, strain, weighted, inc_rows, k_cc)
     transposed = np.swapaxes(strain, 1, 2)
     stiffness = transposed @ weighted
     # condense the incompatible modes (quadrilaterals only)
-    quads = np.where(~shells.is_tria)[0] if incompatible_modes else np.zeros(0, dtype=np.int64)
+    quads = np.where(quads)[0]
     if len(quads):
         k_qc = transposed[quads, :, :24] @ inc_rows[quads]
         stiffness[quads] -= k_qc @ np.linalg.solve(k_cc[quads], np.swapaxes(k_qc, 1, 2))
     return stiffness
+
+
+_POINTS = np.array([(xi, eta) for xi in GAUSS for eta in GAUSS])  # the 2x2 Gauss points, ξ outer
+_TYING = np.array([(0.0, -1.0), (1.0, 0.0), (0.0, 1.0), (-1.0, 0.0)])  # MITC4's A, B, C, D
+
+
+@numba.njit(nogil=True, cache=True)
+def _bilinear(xi: float, eta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n, dxi, deta = np.empty(4), np.empty(4), np.empty(4)
+    for i in range(4):
+        n[i] = 0.25 * (1 + XI_NODES[i] * xi) * (1 + ETA_NODES[i] * eta)
+        dxi[i] = 0.25 * XI_NODES[i] * (1 + ETA_NODES[i] * eta)
+        deta[i] = 0.25 * ETA_NODES[i] * (1 + XI_NODES[i] * xi)
+    return n, dxi, deta
+
+
+@numba.njit(nogil=True, cache=True)
+def _inverse_jacobian(x: np.ndarray, y: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> tuple[float, np.ndarray]:
+    """det J and J⁻¹ for J = [[x,ξ, y,ξ], [x,η, y,η]]."""
+    j00, j01, j10, j11 = dxi @ x, dxi @ y, deta @ x, deta @ y
+    det = j00 * j11 - j01 * j10
+    return det, np.array([[j11, -j01], [-j10, j00]]) / det
+
+
+@numba.njit(nogil=True, cache=True)
+def _strain_rows(local: np.ndarray, abd: np.ndarray, shear: np.ndarray, ratio: np.ndarray, incompatible: np.ndarray,
+                 strain: np.ndarray, weighted: np.ndarray, inc_rows: np.ndarray, k_cc: np.ndarray) -> None:
+    """Element by element, into the zeroed arrays: the strain rows B (36, 24), W B, and for the elements
+    flagged ``incompatible`` the incompatible modes' C B_inc det0 rows (24, 4) and stiffness (4, 4).
+
+    Membrane-bending rows at the Gauss points, with the PSHELL corner thicknesses: membrane ∝ t at the
+    point, coupling ∝ t t_mean, bending ∝ t_mean³. MITC4 transverse shear: the covariant strains
+    γ_ξ = ∂w/∂ξ + x,ξ θy − y,ξ θx (tying points A, C) and γ_η (B, D) interpolated and turned Cartesian by
+    J⁻¹. Drilling: θz − ½(∂v/∂x − ∂u/∂y) with a penalty DRILL_FACTOR (A66 t + D66 t_mean³ / 4 det J).
+    Incompatible modes 1 − ξ², 1 − η² for u and v with the centre Jacobian (Taylor's QM6 correction)."""
+    for e in range(local.shape[0]):
+        x, y = local[e, :, 0].copy(), local[e, :, 1].copy()
+        _, dxi0, deta0 = _bilinear(0.0, 0.0)
+        det0, inv0 = _inverse_jacobian(x, y, dxi0, deta0)
+        tying = np.zeros((4, 24))
+        for point in range(4):
+            n, dxi, deta = _bilinear(_TYING[point, 0], _TYING[point, 1])
+            dn = dxi if point % 2 == 0 else deta  # A and C: γ_ξ; B and D: γ_η
+            tx, ty = dn @ x, dn @ y
+            for i in range(4):
+                tying[point, 6 * i + 2] = dn[i]
+                tying[point, 6 * i + 4] = tx * n[i]  # θy enters γxz
+                tying[point, 6 * i + 3] = -ty * n[i]  # −θx enters γyz
+        t_mean = ratio[e].mean()
+        c = np.empty((6, 6))
+        for g in range(4):
+            xi, eta = _POINTS[g, 0], _POINTS[g, 1]
+            n, dxi, deta = _bilinear(xi, eta)
+            det, inv = _inverse_jacobian(x, y, dxi, deta)
+            dx = inv[0, 0] * dxi + inv[0, 1] * deta  # ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
+            dy = inv[1, 0] * dxi + inv[1, 1] * deta
+            b = strain[e, 6 * g:6 * g + 6]
+            for i in range(4):
+                b[0, 6 * i] = dx[i]
+                b[1, 6 * i + 1] = dy[i]
+                b[2, 6 * i] = dy[i]
+                b[2, 6 * i + 1] = dx[i]
+                b[3, 6 * i + 4] = dx[i]
+                b[4, 6 * i + 3] = -dy[i]
+                b[5, 6 * i + 4] = dy[i]
+                b[5, 6 * i + 3] = -dx[i]
+            t = ratio[e] @ n
+            for r in range(6):
+                for q in range(6):
+                    scale = t if r < 3 and q < 3 else (t_mean**3 if r >= 3 and q >= 3 else t * t_mean)
+                    c[r, q] = abd[e, r, q] * scale
+            weighted[e, 6 * g:6 * g + 6] = (c * det) @ b
+            for r in range(2):
+                for j in range(24):
+                    covariant_xi = 0.5 * ((1 - eta) * tying[0, j] + (1 + eta) * tying[2, j])
+                    covariant_eta = 0.5 * ((1 - xi) * tying[3, j] + (1 + xi) * tying[1, j])
+                    strain[e, 24 + 2 * g + r, j] = inv[r, 0] * covariant_xi + inv[r, 1] * covariant_eta
+            for r in range(2):
+                for j in range(24):
+                    weighted[e, 24 + 2 * g + r, j] = det * t_mean * (
+                        shear[e, r, 0] * strain[e, 24 + 2 * g, j] + shear[e, r, 1] * strain[e, 25 + 2 * g, j])
+            drill = strain[e, 32 + g]
+            for i in range(4):
+                drill[6 * i + 5] = n[i]
+                drill[6 * i + 1] -= 0.5 * dx[i]
+                drill[6 * i] += 0.5 * dy[i]
+            gamma = DRILL_FACTOR * (abd[e, 2, 2] * t + abd[e, 5, 5] * t_mean**3 / max(det * 4.0, 1e-300))
+            weighted[e, 32 + g] = drill * (gamma * det)
+            if incompatible[e]:
+                b_inc = np.zeros((6, 4))
+                for m, (d_xi, d_eta) in enumerate(((-2 * xi, 0.0), (0.0, -2 * eta))):
+                    gx = inv0[0, 0] * d_xi + inv0[0, 1] * d_eta
+                    gy = inv0[1, 0] * d_xi + inv0[1, 1] * d_eta
+                    b_inc[0, m] = gx
+                    b_inc[1, 2 + m] = gy
+                    b_inc[2, m] = gy
+                    b_inc[2, 2 + m] = gx
+                c_inc = c @ b_inc
+                k_cc[e] += b_inc.T @ c_inc * (det0 * det0 / det)
+                inc_rows[e, 6 * g:6 * g + 6] = c_inc * det0
 
 
 def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndarray:
@@ -233,22 +278,6 @@ def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndar
         mass = np.zeros_like(mass)
         mass[:, np.arange(4), np.arange(4)] = lumped
     return mass
-
-
-def _mitc4_tying(local: np.ndarray) -> list[np.ndarray]:
-    """Covariant transverse shear rows (ne, 24) at the tying points A (0,−1), B (1,0), C (0,1), D (−1,0):
-    A and C give γ_ξ = ∂w/∂ξ + x,ξ θy − y,ξ θx; B and D give γ_η likewise."""
-    rows = []
-    for (xi, eta), which in (((0.0, -1.0), 0), ((1.0, 0.0), 1), ((0.0, 1.0), 0), ((-1.0, 0.0), 1)):
-        n, dxi, deta = shape(xi, eta)
-        dn = dxi if which == 0 else deta
-        tangent = dn @ local  # (ne, 2): x,ξ and y,ξ (or the η derivatives)
-        row = np.zeros((len(local), 24))
-        row[:, 2::6] = dn
-        row[:, 4::6] = tangent[:, 0:1] * n  # θy enters γxz
-        row[:, 3::6] = -tangent[:, 1:2] * n  # −θx enters γyz
-        rows.append(row)
-    return rows
 
 
 def shell_stiffness(shells: Shells, xyz_basic: np.ndarray, incompatible_modes: bool = True) -> np.ndarray:
