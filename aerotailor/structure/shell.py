@@ -165,24 +165,24 @@ def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: n
 
 _POINTS = np.array([(xi, eta) for xi in GAUSS for eta in GAUSS])  # the 2x2 Gauss points, ξ outer
 _TYING = np.array([(0.0, -1.0), (1.0, 0.0), (0.0, 1.0), (-1.0, 0.0)])  # MITC4's A, B, C, D
+# N, ∂N/∂ξ, ∂N/∂η (3, 4) at the Gauss points, the tying points and the centre
+_AT_POINTS = np.array([shape(xi, eta) for xi, eta in _POINTS])
+_AT_TYING = np.array([shape(xi, eta) for xi, eta in _TYING])
+_AT_CENTRE = np.array(shape(0.0, 0.0))
 
 
 @numba.njit(nogil=True, cache=True)
-def _bilinear(xi: float, eta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    n, dxi, deta = np.empty(4), np.empty(4), np.empty(4)
+def _inverse_jacobian(x: np.ndarray, y: np.ndarray, dxi: np.ndarray, deta: np.ndarray, inv: np.ndarray) -> float:
+    """det J, and J⁻¹ into ``inv``, for J = [[x,ξ, y,ξ], [x,η, y,η]]."""
+    j00 = j01 = j10 = j11 = 0.0
     for i in range(4):
-        n[i] = 0.25 * (1 + XI_NODES[i] * xi) * (1 + ETA_NODES[i] * eta)
-        dxi[i] = 0.25 * XI_NODES[i] * (1 + ETA_NODES[i] * eta)
-        deta[i] = 0.25 * ETA_NODES[i] * (1 + XI_NODES[i] * xi)
-    return n, dxi, deta
-
-
-@numba.njit(nogil=True, cache=True)
-def _inverse_jacobian(x: np.ndarray, y: np.ndarray, dxi: np.ndarray, deta: np.ndarray) -> tuple[float, np.ndarray]:
-    """det J and J⁻¹ for J = [[x,ξ, y,ξ], [x,η, y,η]]."""
-    j00, j01, j10, j11 = dxi @ x, dxi @ y, deta @ x, deta @ y
+        j00 += dxi[i] * x[i]
+        j01 += dxi[i] * y[i]
+        j10 += deta[i] * x[i]
+        j11 += deta[i] * y[i]
     det = j00 * j11 - j01 * j10
-    return det, np.array([[j11, -j01], [-j10, j00]]) / det
+    inv[0, 0], inv[0, 1], inv[1, 0], inv[1, 1] = j11 / det, -j01 / det, -j10 / det, j00 / det
+    return det
 
 
 @numba.njit(nogil=True, cache=True)
@@ -196,27 +196,34 @@ def _strain_rows(local: np.ndarray, abd: np.ndarray, shear: np.ndarray, ratio: n
     γ_ξ = ∂w/∂ξ + x,ξ θy − y,ξ θx (tying points A, C) and γ_η (B, D) interpolated and turned Cartesian by
     J⁻¹. Drilling: θz − ½(∂v/∂x − ∂u/∂y) with a penalty DRILL_FACTOR (A66 t + D66 t_mean³ / 4 det J).
     Incompatible modes 1 − ξ², 1 − η² for u and v with the centre Jacobian (Taylor's QM6 correction)."""
+    tying, c = np.empty((4, 24)), np.empty((6, 6))
+    inv, inv0 = np.empty((2, 2)), np.empty((2, 2))
+    b_inc, c_inc = np.empty((6, 4)), np.empty((6, 4))
+    dx, dy = np.empty(4), np.empty(4)
     for e in range(local.shape[0]):
-        x, y = local[e, :, 0].copy(), local[e, :, 1].copy()
-        _, dxi0, deta0 = _bilinear(0.0, 0.0)
-        det0, inv0 = _inverse_jacobian(x, y, dxi0, deta0)
-        tying = np.zeros((4, 24))
+        x, y = local[e, :, 0], local[e, :, 1]
+        det0 = _inverse_jacobian(x, y, _AT_CENTRE[1], _AT_CENTRE[2], inv0)
+        tying[:] = 0.0
         for point in range(4):
-            n, dxi, deta = _bilinear(_TYING[point, 0], _TYING[point, 1])
-            dn = dxi if point % 2 == 0 else deta  # A and C: γ_ξ; B and D: γ_η
-            tx, ty = dn @ x, dn @ y
+            n, dn = _AT_TYING[point, 0], _AT_TYING[point, 1 + point % 2]  # A and C: γ_ξ; B and D: γ_η
+            tx = ty = 0.0
+            for i in range(4):
+                tx += dn[i] * x[i]
+                ty += dn[i] * y[i]
             for i in range(4):
                 tying[point, 6 * i + 2] = dn[i]
                 tying[point, 6 * i + 4] = tx * n[i]  # θy enters γxz
                 tying[point, 6 * i + 3] = -ty * n[i]  # −θx enters γyz
-        t_mean = ratio[e].mean()
-        c = np.empty((6, 6))
+        t_mean = (ratio[e, 0] + ratio[e, 1] + ratio[e, 2] + ratio[e, 3]) / 4.0
         for g in range(4):
             xi, eta = _POINTS[g, 0], _POINTS[g, 1]
-            n, dxi, deta = _bilinear(xi, eta)
-            det, inv = _inverse_jacobian(x, y, dxi, deta)
-            dx = inv[0, 0] * dxi + inv[0, 1] * deta  # ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
-            dy = inv[1, 0] * dxi + inv[1, 1] * deta
+            n, dxi, deta = _AT_POINTS[g, 0], _AT_POINTS[g, 1], _AT_POINTS[g, 2]
+            det = _inverse_jacobian(x, y, dxi, deta, inv)
+            t = 0.0
+            for i in range(4):
+                dx[i] = inv[0, 0] * dxi[i] + inv[0, 1] * deta[i]  # ∂N/∂x_r = Σ_a J⁻¹[r, a] ∂N/∂ξ_a
+                dy[i] = inv[1, 0] * dxi[i] + inv[1, 1] * deta[i]
+                t += ratio[e, i] * n[i]
             b = strain[e, 6 * g:6 * g + 6]
             for i in range(4):
                 b[0, 6 * i] = dx[i]
@@ -227,40 +234,55 @@ def _strain_rows(local: np.ndarray, abd: np.ndarray, shear: np.ndarray, ratio: n
                 b[4, 6 * i + 3] = -dy[i]
                 b[5, 6 * i + 4] = dy[i]
                 b[5, 6 * i + 3] = -dx[i]
-            t = ratio[e] @ n
             for r in range(6):
                 for q in range(6):
                     scale = t if r < 3 and q < 3 else (t_mean**3 if r >= 3 and q >= 3 else t * t_mean)
                     c[r, q] = abd[e, r, q] * scale
-            weighted[e, 6 * g:6 * g + 6] = (c * det) @ b
-            for r in range(2):
+            for r in range(6):
                 for j in range(24):
-                    covariant_xi = 0.5 * ((1 - eta) * tying[0, j] + (1 + eta) * tying[2, j])
-                    covariant_eta = 0.5 * ((1 - xi) * tying[3, j] + (1 + xi) * tying[1, j])
-                    strain[e, 24 + 2 * g + r, j] = inv[r, 0] * covariant_xi + inv[r, 1] * covariant_eta
+                    total = 0.0
+                    for q in range(6):
+                        total += c[r, q] * b[q, j]
+                    weighted[e, 6 * g + r, j] = total * det
+            for j in range(24):
+                covariant_xi = 0.5 * ((1 - eta) * tying[0, j] + (1 + eta) * tying[2, j])
+                covariant_eta = 0.5 * ((1 - xi) * tying[3, j] + (1 + xi) * tying[1, j])
+                strain[e, 24 + 2 * g, j] = inv[0, 0] * covariant_xi + inv[0, 1] * covariant_eta
+                strain[e, 25 + 2 * g, j] = inv[1, 0] * covariant_xi + inv[1, 1] * covariant_eta
             for r in range(2):
                 for j in range(24):
                     weighted[e, 24 + 2 * g + r, j] = det * t_mean * (
                         shear[e, r, 0] * strain[e, 24 + 2 * g, j] + shear[e, r, 1] * strain[e, 25 + 2 * g, j])
-            drill = strain[e, 32 + g]
-            for i in range(4):
-                drill[6 * i + 5] = n[i]
-                drill[6 * i + 1] -= 0.5 * dx[i]
-                drill[6 * i] += 0.5 * dy[i]
             gamma = DRILL_FACTOR * (abd[e, 2, 2] * t + abd[e, 5, 5] * t_mean**3 / max(det * 4.0, 1e-300))
-            weighted[e, 32 + g] = drill * (gamma * det)
+            for i in range(4):
+                strain[e, 32 + g, 6 * i + 5] = n[i]
+                strain[e, 32 + g, 6 * i + 1] -= 0.5 * dx[i]
+                strain[e, 32 + g, 6 * i] += 0.5 * dy[i]
+            for j in range(24):
+                weighted[e, 32 + g, j] = strain[e, 32 + g, j] * (gamma * det)
             if incompatible[e]:
-                b_inc = np.zeros((6, 4))
-                for m, (d_xi, d_eta) in enumerate(((-2 * xi, 0.0), (0.0, -2 * eta))):
+                b_inc[:] = 0.0
+                for m in range(2):  # ∂/∂ξ and ∂/∂η of mode m: (−2ξ, 0) and (0, −2η)
+                    d_xi, d_eta = (-2 * xi, 0.0) if m == 0 else (0.0, -2 * eta)
                     gx = inv0[0, 0] * d_xi + inv0[0, 1] * d_eta
                     gy = inv0[1, 0] * d_xi + inv0[1, 1] * d_eta
                     b_inc[0, m] = gx
                     b_inc[1, 2 + m] = gy
                     b_inc[2, m] = gy
                     b_inc[2, 2 + m] = gx
-                c_inc = c @ b_inc
-                k_cc[e] += b_inc.T @ c_inc * (det0 * det0 / det)
-                inc_rows[e, 6 * g:6 * g + 6] = c_inc * det0
+                for r in range(6):
+                    for m in range(4):
+                        total = 0.0
+                        for q in range(6):
+                            total += c[r, q] * b_inc[q, m]
+                        c_inc[r, m] = total
+                        inc_rows[e, 6 * g + r, m] = total * det0
+                for m in range(4):
+                    for q in range(4):
+                        total = 0.0
+                        for r in range(6):
+                            total += b_inc[r, m] * c_inc[r, q]
+                        k_cc[e, m, q] += total * (det0 * det0 / det)
 
 
 def nodal_mass(shells: Shells, local: np.ndarray, coupled_mass: bool) -> np.ndarray:
