@@ -4,6 +4,7 @@ written out as a Nastran deck (:mod:`aerotailor.nastran.glider_deck`)."""
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +21,7 @@ class Bars:
 class MeshBuilder:
     xyz: list[np.ndarray] = field(default_factory=list)
     n_grids: int = 0
+    block_starts: list[int] = field(default_factory=list)  # the first grid index (0-based) of each xyz block
     shells: list[tuple[np.ndarray, str, str]] = field(default_factory=list)  # (nodes (n,4) or (n,3), zone, part)
     bars: Bars = field(default_factory=Bars)
     bar_sections: list[dict] = field(default_factory=list)  # {material, A, I1, I2, J}
@@ -38,16 +40,18 @@ class MeshBuilder:
         xyz = np.asarray(xyz, dtype=float)
         flat = xyz.reshape(-1, 3)
         ids = np.arange(self.n_grids + 1, self.n_grids + 1 + len(flat))
+        self.block_starts.append(self.n_grids)
         self.xyz.append(flat)
         self.n_grids += len(flat)
         return ids.reshape(xyz.shape[:-1])
 
     def coordinates(self, ids: np.ndarray) -> np.ndarray:
-        """Positions of grids ``ids`` while the mesh grows (no concatenation of all grids)."""
-        ids = np.asarray(ids, dtype=np.int64)
-        starts = np.cumsum([0] + [len(block) for block in self.xyz])
-        chunk = np.searchsorted(starts, ids - 1, side="right") - 1
-        return np.array([self.xyz[c][i - 1 - starts[c]] for c, i in zip(chunk.ravel(), ids.ravel(), strict=True)])
+        """Positions (n, 3) of grids ``ids`` while the mesh grows (no concatenation of all grids)."""
+        rows = []
+        for grid in np.asarray(ids, dtype=np.int64).ravel():
+            block = bisect.bisect_right(self.block_starts, grid - 1) - 1
+            rows.append(self.xyz[block][grid - 1 - self.block_starts[block]])
+        return np.array(rows)
 
     def positions(self) -> np.ndarray:
         return np.concatenate(self.xyz) if self.xyz else np.zeros((0, 3))
