@@ -126,15 +126,6 @@ def _det(jac: np.ndarray) -> np.ndarray:
     return jac[:, 0, 0] * jac[:, 1, 1] - jac[:, 0, 1] * jac[:, 1, 0]
 
 
-def _det_inv(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """det J and J⁻¹ of 2x2 stacks in closed form (numpy's batched LAPACK is 10x slower for 2x2)."""
-    det = _det(jac)
-    inv = np.empty_like(jac)
-    inv[:, 0, 0], inv[:, 1, 1] = jac[:, 1, 1] / det, jac[:, 0, 0] / det
-    inv[:, 0, 1], inv[:, 1, 0] = -jac[:, 0, 1] / det, -jac[:, 1, 0] / det
-    return det, inv
-
-
 def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: np.ndarray,
                     incompatible_modes: bool = True) -> np.ndarray:
     """Element stiffness (ne, 24, 24) in the element system. Without the incompatible modes it is
