@@ -141,13 +141,13 @@ def local_stiffness(shells: Shells, local: np.ndarray, abd: np.ndarray, shear: n
     weighted = np.zeros((ne, 36, 24))  # W B, row by row
     inc_rows = np.zeros((ne, 24, 4))  # C B_inc det0 per Gauss point, against the membrane-bending rows
     k_cc = np.zeros((ne, 4, 4))
-    quads = ~shells.is_tria & incompatible_modes
+    incompatible = ~shells.is_tria & incompatible_modes  # quadrilaterals only
     _strain_rows(np.ascontiguousarray(local), np.ascontiguousarray(abd), np.ascontiguousarray(shear),
-                 np.ascontiguousarray(shells.thickness_ratio), quads, strain, weighted, inc_rows, k_cc)
+                 np.ascontiguousarray(shells.thickness_ratio), incompatible, strain, weighted, inc_rows, k_cc)
     transposed = np.swapaxes(strain, 1, 2)
     stiffness = transposed @ weighted
-    # condense the incompatible modes (quadrilaterals only)
-    quads = np.where(quads)[0]
+    # condense the incompatible modes
+    quads = np.where(incompatible)[0]
     if len(quads):
         k_qc = transposed[quads, :, :24] @ inc_rows[quads]
         stiffness[quads] -= k_qc @ np.linalg.solve(k_cc[quads], np.swapaxes(k_qc, 1, 2))
@@ -187,14 +187,13 @@ def _strain_rows(local: np.ndarray, abd: np.ndarray, shear: np.ndarray, ratio: n
     γ_ξ = ∂w/∂ξ + x,ξ θy − y,ξ θx (tying points A, C) and γ_η (B, D) interpolated and turned Cartesian by
     J⁻¹. Drilling: θz − ½(∂v/∂x − ∂u/∂y) with a penalty DRILL_FACTOR (A66 t + D66 t_mean³ / 4 det J).
     Incompatible modes 1 − ξ², 1 − η² for u and v with the centre Jacobian (Taylor's QM6 correction)."""
-    tying, c = np.empty((4, 24)), np.empty((6, 6))
+    tying, b_inc = np.zeros((4, 24)), np.zeros((6, 4))  # every element fills the same entries, the rest stay 0
+    c, c_inc = np.empty((6, 6)), np.empty((6, 4))
     inv, inv0 = np.empty((2, 2)), np.empty((2, 2))
-    b_inc, c_inc = np.empty((6, 4)), np.empty((6, 4))
     dx, dy = np.empty(4), np.empty(4)
     for e in range(local.shape[0]):
         x, y = local[e, :, 0], local[e, :, 1]
         det0 = _inverse_jacobian(x, y, _AT_CENTRE[1], _AT_CENTRE[2], inv0)
-        tying[:] = 0.0
         for point in range(4):
             n, dn = _AT_TYING[point, 0], _AT_TYING[point, 1 + point % 2]  # A and C: γ_ξ; B and D: γ_η
             tx = ty = 0.0
@@ -252,7 +251,6 @@ def _strain_rows(local: np.ndarray, abd: np.ndarray, shear: np.ndarray, ratio: n
             for j in range(24):
                 weighted[e, 32 + g, j] = strain[e, 32 + g, j] * (gamma * det)
             if incompatible[e]:
-                b_inc[:] = 0.0
                 for m in range(2):  # ∂/∂ξ and ∂/∂η of mode m: (−2ξ, 0) and (0, −2η)
                     d_xi, d_eta = (-2 * xi, 0.0) if m == 0 else (0.0, -2 * eta)
                     gx = inv0[0, 0] * d_xi + inv0[0, 1] * d_eta
