@@ -48,8 +48,8 @@ from aerotailor.structure.assembly import assemble
 from aerotailor.structure.constraints import reduce
 from aerotailor.structure.modes import solve_eigen
 t1 = time.perf_counter(); model = read_structure({str(deck)!r})
-t2 = time.perf_counter(); k, m = assemble(model); kf, mf, _ = reduce(model, k, m)
-t3 = time.perf_counter(); values, _ = solve_eigen(kf, mf, 32)
+t2 = time.perf_counter(); k, m = assemble(model); kf, mf, reduction = reduce(model, k, m)
+t3 = time.perf_counter(); values, _ = solve_eigen(kf, mf, 32, grids=model.points.point_of_dof(reduction.free_dofs))
 t4 = time.perf_counter()
 print(json.dumps(dict(read_s=t2 - t1, assemble_s=t3 - t2, eigen_s=t4 - t3, total_s=t4 - t1,
                       f1_hz=float(values[0] ** 0.5 / 6.283185307179586),

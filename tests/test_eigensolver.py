@@ -318,3 +318,58 @@ print(mkl.LIBRARY is None, pardiso.AVAILABLE, [str(w.message)[:40] for w in caug
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")[0]
     assert out.startswith("True False ['Intel MKL is on its ILP64 (64-bit intege']"), out
     assert float(out.split()[-1]) < 1e-9
+
+
+def test_pardiso_permutation_lists_the_rows_in_their_new_order():
+    """The convention grid_ordering relies on: with iparm(5) = 1, row perm[k] of A becomes row k. An arrow
+    matrix (row 0 full) factors without fill when its full row is placed last, into a full triangle when it
+    comes second."""
+    from aerotailor.structure import pardiso
+
+    if not pardiso.AVAILABLE:
+        pytest.skip("MKL is not installed here")
+    n = 60
+    arrow = sp.lil_matrix((n, n))
+    arrow[0, :] = 1.0
+    arrow.setdiag(float(n))
+    upper = sp.csr_matrix(sp.triu(arrow.tocsr()))
+    indptr, indices = upper.indptr.astype(np.int32), upper.indices.astype(np.int32)
+    counts = {}
+    for name, perm in (("last", np.r_[np.arange(1, n), 0]), ("second", np.r_[n - 1, np.arange(n - 1)])):
+        handle, iparm = np.zeros(64, dtype=np.int64), np.zeros(64, dtype=np.int32)
+        iparm[[0, 4, 17, 34]] = 1, 1, -1, 1  # own parameters, our permutation, count L's entries, zero-based
+        perm = perm.astype(np.int32)
+        for phase in (11, -1):
+            pardiso._call(handle, 2, phase, n, upper.data, indptr, indices, iparm, np.zeros(1), np.zeros(1), perm)
+        counts[name] = int(iparm[17])
+    assert counts["last"] <= 3 * n and counts["second"] >= n * (n + 1) // 2
+
+
+def test_grid_ordering_of_a_plate(free_plate):
+    """Nested dissection of the grids' graph: each grid's DOFs stay together and in order within each
+    of the flat plate's two uncoupled problems (membrane, bending), the fill is within 15 % of MKL's own
+    ordering of the DOF graph, and the factor solves (K − σM) x = b to a backward error below 1e-14."""
+    from aerotailor.structure import pardiso
+    from aerotailor.structure.eigensolver import shifted_upper
+
+    if not pardiso.AVAILABLE:
+        pytest.skip("MKL is not installed here")
+    model, k_ff, m_ff = free_plate
+    grids = model.points.point_of_dof(np.arange(k_ff.shape[0]))  # free-free: every DOF is free
+    upper = shifted_upper(k_ff, m_ff, SIGMA)
+    perm = pardiso.grid_ordering(upper, grids)
+    assert np.array_equal(np.sort(perm), np.arange(k_ff.shape[0]))
+    component = np.isin(perm % 6, [0, 1, 5])  # u, v, θz of a flat plate in its plane
+    for part in (perm[component], perm[~component]):
+        assert np.all(np.diff(grids[part])[np.diff(part) < 0] != 0)  # in order within a grid
+        changes = np.count_nonzero(np.diff(grids[part]))
+        assert changes == len(np.unique(grids[part])) - 1  # each grid's DOFs in one run
+    own = pardiso.Pardiso(upper, 2)
+    ours = pardiso.Pardiso(upper, 2, grids)
+    assert ours.factor_entries <= 1.15 * own.factor_entries
+    ours.factor()
+    rhs = np.random.default_rng(3).standard_normal((k_ff.shape[0], 3))
+    shifted = k_ff - SIGMA * m_ff
+    x = ours.solve(rhs)
+    backward = np.abs(shifted @ x - rhs).max() / (sp.linalg.norm(shifted, np.inf) * np.abs(x).max())
+    assert backward < 1e-14

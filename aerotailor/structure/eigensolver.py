@@ -116,12 +116,14 @@ def shifted_upper(stiffness: sp.spmatrix, mass: sp.spmatrix | None = None, shift
     return sp.csr_matrix((data, indices, indptr), shape=(n, n))
 
 
-def factorize(matrix: sp.spmatrix, source: str, sigma: float, mass: sp.spmatrix | None = None) -> Solver:
+def factorize(matrix: sp.spmatrix, source: str, sigma: float, mass: sp.spmatrix | None = None,
+              grids: np.ndarray | None = None) -> Solver:
     """A solver X ↦ A⁻¹ X (X of shape n × p) for the positive definite A = K − σM (``matrix`` is K − σM,
-    or K when ``mass`` is given)."""
+    or K when ``mass`` is given); ``grids``, the grid of each DOF, lets PARDISO order by grids
+    (:func:`aerotailor.structure.pardiso.grid_ordering`)."""
     if USE_PARDISO:
         try:
-            factor = Pardiso(shifted_upper(matrix, mass, sigma if mass is not None else 0.0), 2)
+            factor = Pardiso(shifted_upper(matrix, mass, sigma if mass is not None else 0.0), 2, grids)
             factor.factor()
         except PardisoError as exc:
             raise EigenError(f"{source}: K − σM is not positive definite at σ = {sigma:.4g} ({exc}): a mechanism "

@@ -41,9 +41,10 @@ class Modes:
 
 
 def solve_eigen(k_ff: sp.spmatrix, m_ff: sp.spmatrix, n_modes: int, source: str = "model",
-                tolerance: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+                tolerance: float = 1e-6, grids: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Lowest ``n_modes`` eigenpairs of K x = λ M x, M-orthonormal; ``tolerance``: the block Lanczos
-    residual (the dense solver is exact)."""
+    residual (the dense solver is exact); ``grids``: the grid of each DOF, for the sparse factorisation's
+    ordering."""
     n = k_ff.shape[0]
     if n == 0:
         raise EigenError(f"{source}: no free degree of freedom is left after the constraints")
@@ -67,7 +68,7 @@ def solve_eigen(k_ff: sp.spmatrix, m_ff: sp.spmatrix, n_modes: int, source: str 
         vectors = la.solve_triangular(chol.T, y[:, order], lower=False)
         vectors /= np.sqrt(np.einsum("im,im->m", vectors, m_ff @ vectors))
         return sigma + 1.0 / mu[order], vectors
-    solve = factorize(k_ff, source, sigma, mass=m_ff)
+    solve = factorize(k_ff, source, sigma, mass=m_ff, grids=grids)
     return block_lanczos(solve, m_ff, n_modes, sigma, source, tol=tolerance)
 
 
@@ -78,7 +79,8 @@ def normal_modes(model: StructuralModel, n_modes: int | None = None, incompatibl
     stiffness, mass = assemble(model, incompatible_modes)
     k_ff, m_ff, reduction = reduce(model, stiffness, mass, ground_free_grids)
     wanted = n_modes or model.n_modes or 20
-    values, vectors = solve_eigen(k_ff, m_ff, wanted, model.source)
+    values, vectors = solve_eigen(k_ff, m_ff, wanted, model.source,
+                                  grids=model.points.point_of_dof(reduction.free_dofs))
     high = model.frequency_range_hz[1]
     freqs = np.sign(values) * np.sqrt(np.abs(values)) / (2 * np.pi)
     if n_modes is None and model.n_modes is None and high is not None:
