@@ -16,6 +16,7 @@ from tailoring_setup import POINTS, PULL_UP, DOEDriver, build_problem
 from tqdm import tqdm
 
 from aerotailor.post.files import save_figure, write_json
+from aerotailor.structure.row_threads import ranks_sharing_cores, share_cores
 
 OUTPUTS = {"tip_pullup_mm": ("g.deformation.tip_deflection", "mm", PULL_UP),
            "twist86_pullup_deg": ("g.deformation.twist86", "deg", PULL_UP),
@@ -45,6 +46,8 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     generator = om.LatinHypercubeGenerator(samples=args.samples, seed=args.seed)
     rank0 = MPI is None or MPI.COMM_WORLD.rank == 0
+    if MPI is not None:  # ranks that run on the same cores share them, rather than each taking all of them
+        share_cores(ranks_sharing_cores(MPI.COMM_WORLD.Split_type(MPI.COMM_TYPE_SHARED)))
     driver = DOEDriver(ProgressGenerator(generator, args.samples, rank0))
     driver.options["run_parallel"] = args.parallel
     driver.options["procs_per_model"] = 1

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -373,3 +375,46 @@ def test_grid_ordering_of_a_plate(free_plate):
     x = ours.solve(rhs)
     backward = np.abs(shifted @ x - rhs).max() / (sp.linalg.norm(shifted, np.inf) * np.abs(x).max())
     assert backward < 1e-14
+
+
+def test_ranks_on_one_machine_share_its_cores():
+    """Two processes on the cores of one: our row threads and every BLAS/OpenMP pool (MKL's and the OpenMP
+    runtime MKL loads when first asked, which PARDISO runs on, and OpenBLAS) get half of the cores each (at
+    least one); one process gets them all. In a fresh process, as a parallel study starts."""
+    import subprocess
+    import sys
+
+    code = """
+import json
+from threadpoolctl import threadpool_info
+from aerotailor.structure import mkl, row_threads
+everything = row_threads.cores()
+threads = row_threads.share_cores(2)
+pools = {pool["internal_api"]: pool["num_threads"] for pool in threadpool_info()}
+print(json.dumps([everything, threads, row_threads.cores(), pools, mkl.LIBRARY is not None]))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    everything, threads, now, pools, has_mkl = json.loads(out.strip().splitlines()[-1])
+    assert threads == now == max(1, everything // 2)
+    if has_mkl:
+        assert {"mkl", "openmp"} <= set(pools)
+    assert set(pools.values()) == {threads}
+
+
+def test_ranks_sharing_cores_counts_the_overlapping_affinities(monkeypatch):
+    """Three ranks on a 4-core machine: unbound, all three share every core; bound to cores {0, 1}, {2} and
+    {3}, the first shares its cores with none (the count includes itself)."""
+    from aerotailor.structure import row_threads
+
+    class Node:
+        def __init__(self, masks):
+            self.masks = masks
+
+        def allgather(self, _mine):
+            return self.masks
+
+    monkeypatch.setattr(row_threads, "_affinity", lambda: {0, 1, 2, 3})
+    assert row_threads.ranks_sharing_cores(Node([[0, 1, 2, 3]] * 3)) == 3
+    monkeypatch.setattr(row_threads, "_affinity", lambda: {0, 1})
+    assert row_threads.ranks_sharing_cores(Node([[0, 1], [2], [3]])) == 1
+    assert row_threads.ranks_sharing_cores(Node([[0, 1], [1, 2], [3]])) == 2
