@@ -3,6 +3,7 @@
 import json
 import re
 
+import numpy as np
 import pytest
 
 from aerotailor.cli import main
@@ -136,7 +137,12 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
       123456), 26 CBAR orientation vectors not mirrored (hinge fittings, fin), 85 shell pairs with a
       different PCOMP and MCID; making the RBE2s or the shells symmetric moves our cross terms by < 10 %
       (our shell's stiffness is mirror-equivariant to 1e-15), so which asymmetry Nastran resolves
-      differently is not found.
+      differently is not found. How little it takes (asserted): Nastran's elastic derivatives with our
+      inertial side give Nastran's trim (RUDDER 1.025e-4, ANGLEA within 1.3e-5), so the difference is in the
+      derivatives; there, the elevators' yawing moment ELEV_R CMZ − ELEV_L CMZ (−7.49e-5, 0.9 % of either
+      term, ours −6.12e-5 from terms within +0.19 and +0.36 % of Nastran's) alone moves RUDDER to
+      2.06e-4: a 0.2-0.4 % difference in an elastic derivative, a fifth of the 2 % the derivatives are held
+      to, moves RUDDER by its whole tolerance.
     - Derivatives, per coefficient on its largest entry L: rigid unsplined to 1e-5 (the boxes' forces; 1e-6
       seen), rigid splined against Nastran's splined to 1e-3 (Nastran's splined differ from its unsplined by
       up to 1.2e-4, ours not at all), elastic unrestrained within 2 % (0.3 % seen at worst, AILR CMZ 1.2 %),
@@ -196,6 +202,41 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
                 assert mine[kind][coefficient] == pytest.approx(value, rel=tolerance), (name, coefficient, kind)
             compared += 1
     assert compared == 3 * (9 * 5 + 2 * 2)  # the intercept and 8 variables × 5 coefficients, ANGLEA and PITCH × 2
+
+    # RUDDER: the trim system D x = b − intercept (D: elastic derivatives of the free variables, ELEV_L = −ELEV_R
+    # and AILR_L = AILR_R folded in; b: the inertial side) with Nastran's table and our b gives Nastran's trim,
+    # so the mass and CG agree and the difference is in the table; there, Nastran's RUDDER moves by 1e-4 with
+    # only the elevators' yawing moment (ELEV_R's CMZ − ELEV_L's, 0.9 % of either) taken from ours, though ours
+    # are within 0.2 and 0.4 % of Nastran's each
+    nastran_elastic = {}
+    for row in rows:
+        name = "INTERCEPT" if row["trim_variable"] == "REF. COEFF." else row["trim_variable"]
+        nastran_elastic[(name, row["coefficient"])] = row["values"][3]
+    ours_elastic = {(name, c): v for name, kinds in details["derivatives"].items() for c, v in kinds["elastic"].items()}
+    coefficients, free = ("CY", "CZ", "CMX", "CMY", "CMZ"), ("ANGLEA", "SIDES", "ELEV_R", "RUDDER", "AILR_R")
+    folded = {"ELEV_R": ("ELEV_L", -1.0), "AILR_R": ("AILR_L", 1.0)}
+
+    def system(table):
+        def column(name):
+            return np.array([table.get((name, c), 0.0) for c in coefficients])
+        d = np.column_stack([column(v) + (folded[v][1] * column(folded[v][0]) if v in folded else 0.0) for v in free])
+        return d, column("INTERCEPT")
+
+    d_ours, intercept_ours = system(ours_elastic)
+    inertial = d_ours @ np.array([ours[v] for v in free]) + intercept_ours
+    d_nastran, intercept_nastran = system(nastran_elastic)
+    x = dict(zip(free, np.linalg.solve(d_nastran, inertial - intercept_nastran), strict=True))
+    for label in free:
+        if abs(reference[label]) > 1e-3:
+            assert x[label] == pytest.approx(reference[label], rel=1e-4), label
+        else:
+            assert x[label] == pytest.approx(reference[label], abs=2e-6), label
+    for name in ("ELEV_R", "ELEV_L"):
+        assert ours_elastic[(name, "CMZ")] == pytest.approx(nastran_elastic[(name, "CMZ")], rel=0.005)
+    yaw = coefficients.index("CMZ")
+    d_nastran[yaw, free.index("ELEV_R")] = d_ours[yaw, free.index("ELEV_R")]
+    moved = np.linalg.solve(d_nastran, inertial - intercept_nastran)[free.index("RUDDER")]
+    assert moved - reference["RUDDER"] > 0.9e-4
 
 
 def test_aelink_of_a_fixed_surface_is_named(validation_dir, tmp_path) -> None:
