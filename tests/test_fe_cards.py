@@ -285,8 +285,15 @@ def test_mpc_equation_ties_two_springs(tmp_path) -> None:
 
 
 def test_t2_section_properties(tmp_path) -> None:
-    """PBARL T2 (pyNastran computes none): A, I1, I2 about the centroid by hand for a flange 40 x 4 mm
-    and a web 4 x 36 mm (total height 40 mm), checked through the two cantilever bending frequencies."""
+    """PBARL T2 (pyNastran computes none) in Nastran's section axes, the height along the element y and the
+    flange across z: A, I1, I2 equal MYSTRAN 18's equivalent PBAR of the same card (a flange 80 x 4 mm, a
+    web 4 x 26 mm: 4.2400E-04, 2.3946E-08, 1.7081E-07, printed to five digits); and a cantilever with the
+    section's y along global y bends in y with I1 and in z with I2 (a flange 40 x 4 mm, a web 4 x 36 mm)."""
+    from aerotailor.nastran.structure_reader import _rectangles_section
+
+    area, i1, i2, _ = _rectangles_section("T2", np.array([0.08, 0.03, 0.004, 0.004]))
+    np.testing.assert_allclose([area, i1, i2], [4.2400e-04, 2.3946e-08, 1.7081e-07], rtol=5e-5)
+
     deck = new_deck()
     aluminium(deck)
     width, height, flange, web = 0.04, 0.04, 0.004, 0.004
@@ -298,12 +305,17 @@ def test_t2_section_properties(tmp_path) -> None:
     deck.add_spc1(1, "123456", [1])
     modes = _modes(deck, tmp_path / "t2.bdf", 2)
     a_f, a_w = width * flange, web * (height - flange)
-    z_c = (a_f * flange / 2 + a_w * (flange + (height - flange) / 2)) / (a_f + a_w)
-    i_z = flange * width**3 / 12 + (height - flange) * web**3 / 12  # ∫ y² dA, y across the flange
-    i_y = (width * flange**3 / 12 + a_f * (flange / 2 - z_c) ** 2
-           + web * (height - flange) ** 3 / 12 + a_w * (flange + (height - flange) / 2 - z_c) ** 2)
-    expected = sorted(beam_frequency(CANTILEVER[0], E * i, RHO * (a_f + a_w), 1.0) for i in (i_z, i_y))
-    np.testing.assert_allclose(modes.frequencies_hz, expected, rtol=0.01)
+    y_c = (a_f * flange / 2 + a_w * (flange + (height - flange) / 2)) / (a_f + a_w)
+    i_height = (width * flange**3 / 12 + a_f * (flange / 2 - y_c) ** 2
+                + web * (height - flange) ** 3 / 12 + a_w * (flange + (height - flange) / 2 - y_c) ** 2)  # ∫ y² dA
+    i_width = flange * width**3 / 12 + (height - flange) * web**3 / 12  # ∫ z² dA, z across the flange
+    tip = 20 * 6  # the free end's DOFs
+    for mode in range(2):
+        shape = modes.shapes[tip:tip + 3, mode]
+        inertia = i_height if abs(shape[1]) > abs(shape[2]) else i_width  # bending in y: plane 1, I1
+        expected = beam_frequency(CANTILEVER[0], E * inertia, RHO * (a_f + a_w), 1.0)
+        assert modes.frequencies_hz[mode] == pytest.approx(expected, rel=0.01)
+    assert {abs(modes.shapes[tip + 1, m]) > abs(modes.shapes[tip + 2, m]) for m in range(2)} == {True, False}
 
 
 def test_pcomp_of_isotropic_plies_is_the_pshell(tmp_path) -> None:

@@ -366,18 +366,22 @@ def _dims(prop) -> np.ndarray:
 
 def _rectangles_section(kind: str, dims: np.ndarray) -> tuple[float, float, float, float]:
     """A, I1 (= ∫y² dA, plane 1), I2 (= ∫z² dA) about the centroid and J = Σ b t³/3 (open thin-walled) of
-    a section of rectangles, DIM1 along the element y as for BAR. T2 (DIM1 flange width, DIM2 height,
-    DIM3 flange thickness, DIM4 web thickness): the flange across y at one end, the web along z."""
+    a section of rectangles, in the section axes of Nastran's PBARL figures: the height along the element y,
+    the width along z, as for BAR (DIM2 along y: pyNastran's I1 = DIM1 DIM2³/12, and the FREEDLM deck's
+    elevator derivatives, which move from 0.4 % to 1.5 % off Nastran's with BAR's I1 and I2 exchanged).
+    T2 (DIM1 flange width, DIM2 height, DIM3 flange thickness, DIM4 web thickness): the flange across z at
+    the bottom (least y), the web along y, as MYSTRAN 18's equivalent PBAR and stress points have it."""
     if kind != "T2":
         raise InputError(f"section {kind}: not a rectangle section")
     width, height, flange, web = dims[:4]
-    rectangles = [(0.0, 0.5 * flange, width, flange), (0.0, flange + 0.5 * (height - flange), web, height - flange)]
-    area = sum(w * h for _, _, w, h in rectangles)
-    y0 = sum(y * w * h for y, _, w, h in rectangles) / area
-    z0 = sum(z * w * h for _, z, w, h in rectangles) / area
-    i1 = sum(h * w**3 / 12 + w * h * (y - y0) ** 2 for y, _, w, h in rectangles)
-    i2 = sum(w * h**3 / 12 + w * h * (z - z0) ** 2 for _, z, w, h in rectangles)
-    torsion = sum(max(w, h) * min(w, h) ** 3 / 3 for _, _, w, h in rectangles)
+    # (centre y, centre z, extent along y, extent along z)
+    rectangles = [(0.5 * flange, 0.0, flange, width), (flange + 0.5 * (height - flange), 0.0, height - flange, web)]
+    area = sum(dy * dz for _, _, dy, dz in rectangles)
+    y0 = sum(y * dy * dz for y, _, dy, dz in rectangles) / area
+    z0 = sum(z * dy * dz for _, z, dy, dz in rectangles) / area
+    i1 = sum(dz * dy**3 / 12 + dy * dz * (y - y0) ** 2 for y, _, dy, dz in rectangles)
+    i2 = sum(dy * dz**3 / 12 + dy * dz * (z - z0) ** 2 for _, z, dy, dz in rectangles)
+    torsion = sum(max(dy, dz) * min(dy, dz) ** 3 / 3 for _, _, dy, dz in rectangles)
     return float(area), float(i1), float(i2), float(torsion)
 
 
