@@ -284,16 +284,32 @@ def test_mpc_equation_ties_two_springs(tmp_path) -> None:
     assert frequency == pytest.approx(np.sqrt(4000.0 / 3.0) / (2 * np.pi), rel=1e-9)
 
 
-def test_t2_section_properties(tmp_path) -> None:
-    """PBARL T2 (pyNastran computes none) in Nastran's section axes, the height along the element y and the
-    flange across z: A, I1, I2 equal MYSTRAN 18's equivalent PBAR of the same card (a flange 80 x 4 mm, a
-    web 4 x 26 mm: 4.2400E-04, 2.3946E-08, 1.7081E-07, printed to five digits); and a cantilever with the
-    section's y along global y bends in y with I1 and in z with I2 (a flange 40 x 4 mm, a web 4 x 36 mm)."""
+# PBARL open sections against MYSTRAN 18's equivalent PBAR of the same card (printed to five digits):
+# DIMs, then A, I1, I2, J; MYSTRAN's J of the I takes the web between the flanges' mid-lines (ours: between them)
+MYSTRAN_SECTIONS = {
+    "T2": ([0.08, 0.03, 0.004, 0.004], [4.2400e-04, 2.3946e-08, 1.7081e-07, 2.2613e-09]),
+    "T": ([0.2, 0.3, 0.02, 0.01], [6.8000e-03, 5.5485e-05, 1.3357e-05, 6.2667e-07]),
+    "I": ([0.4, 0.2, 0.3, 0.01, 0.02, 0.03], [1.6500e-02, 4.4131e-04, 8.0862e-05, 3.3583e-06]),
+    "H": ([0.1, 0.2, 0.3, 0.01], [6.1000e-02, 4.5001e-04, 6.5083e-04, 2.0003e-04]),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(MYSTRAN_SECTIONS))
+def test_open_sections_as_mystran(kind) -> None:
+    """A, I1, I2 and J of the PBARL sections pyNastran computes none for, in Nastran's section axes (the
+    height along the element y), equal MYSTRAN 18's equivalent PBARs: to their five printed digits (J of
+    the I within 0.5 %)."""
     from aerotailor.nastran.structure_reader import _rectangles_section
 
-    area, i1, i2, _ = _rectangles_section("T2", np.array([0.08, 0.03, 0.004, 0.004]))
-    np.testing.assert_allclose([area, i1, i2], [4.2400e-04, 2.3946e-08, 1.7081e-07], rtol=5e-5)
+    dims, expected = MYSTRAN_SECTIONS[kind]
+    ours = _rectangles_section(kind, np.array(dims))
+    np.testing.assert_allclose(ours[:3], expected[:3], rtol=5e-5)
+    assert ours[3] == pytest.approx(expected[3], rel=5e-3 if kind == "I" else 5e-5)
 
+
+def test_t2_section_properties(tmp_path) -> None:
+    """A cantilever of PBARL T2 with the section's y along global y bends in y with I1 (the height along
+    y) and in z with I2 (across the flange): a flange 40 x 4 mm, a web 4 x 36 mm, I by hand."""
     deck = new_deck()
     aluminium(deck)
     width, height, flange, web = 0.04, 0.04, 0.004, 0.004

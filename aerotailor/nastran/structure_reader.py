@@ -357,25 +357,44 @@ def _read_shells(model: BDF, elements: list, source: str, points: Points) -> She
 
 
 OWN_TORSION = ("BOX", "BAR", "ROD", "TUBE")  # sections whose J is computed here, not by pyNastran
-RECTANGLE_SECTIONS = ("T2",)  # open sections computed here from their rectangles (pyNastran has none)
+RECTANGLE_SECTIONS = ("T2", "T", "I", "H")  # open sections computed here from their rectangles (pyNastran has none)
 
 
 def _dims(prop) -> np.ndarray:
     return np.asarray(prop.dim[0] if prop.type == "PBEAML" else prop.dim, dtype=float).ravel()
 
 
+def _section_rectangles(kind: str, dims: np.ndarray) -> list[tuple[float, float, float, float]]:
+    """The rectangles (centre y, centre z, extent along y, extent along z) of a PBARL open section, the
+    height along the element y (Nastran's PBARL figures). T2: DIM1 flange width, DIM2 height, DIM3 flange
+    thickness, DIM4 web thickness, the flange at the bottom; T: the same with the flange at the top; I:
+    DIM1 height, DIM2 and DIM3 bottom and top flange widths, DIM4 web thickness, DIM5 and DIM6 bottom and
+    top flange thicknesses; H: DIM1 the web's length between the two flanges, DIM2 the two flanges'
+    thickness together, DIM3 their height, DIM4 the web's thickness."""
+    if kind in ("T2", "T"):
+        width, height, flange, web = dims[:4]
+        at = 0.5 * flange if kind == "T2" else height - 0.5 * flange
+        web_at = flange + 0.5 * (height - flange) if kind == "T2" else 0.5 * (height - flange)
+        return [(at, 0.0, flange, width), (web_at, 0.0, height - flange, web)]
+    if kind == "I":
+        height, bottom, top, web, t_bottom, t_top = dims[:6]
+        inner = height - t_bottom - t_top
+        return [(0.5 * t_bottom, 0.0, t_bottom, bottom), (height - 0.5 * t_top, 0.0, t_top, top),
+                (t_bottom + 0.5 * inner, 0.0, inner, web)]
+    if kind == "H":
+        gap, flanges, height, web = dims[:4]
+        side = 0.5 * (gap + 0.5 * flanges)
+        return [(0.0, -side, height, 0.5 * flanges), (0.0, side, height, 0.5 * flanges), (0.0, 0.0, web, gap)]
+    raise InputError(f"section {kind}: not a rectangle section")
+
+
 def _rectangles_section(kind: str, dims: np.ndarray) -> tuple[float, float, float, float]:
     """A, I1 (= ∫y² dA, plane 1), I2 (= ∫z² dA) about the centroid and J = Σ b t³/3 (open thin-walled) of
-    a section of rectangles, in the section axes of Nastran's PBARL figures: the height along the element y,
-    the width along z, as for BAR (DIM2 along y: pyNastran's I1 = DIM1 DIM2³/12, and the FREEDLM deck's
-    elevator derivatives, which move from 0.4 % to 1.5 % off Nastran's with BAR's I1 and I2 exchanged).
-    T2 (DIM1 flange width, DIM2 height, DIM3 flange thickness, DIM4 web thickness): the flange across z at
-    the bottom (least y), the web along y, as MYSTRAN 18's equivalent PBAR and stress points have it."""
-    if kind != "T2":
-        raise InputError(f"section {kind}: not a rectangle section")
-    width, height, flange, web = dims[:4]
-    # (centre y, centre z, extent along y, extent along z)
-    rectangles = [(0.5 * flange, 0.0, flange, width), (flange + 0.5 * (height - flange), 0.0, height - flange, web)]
+    a section of rectangles (:func:`_section_rectangles`), in the section axes of Nastran's PBARL figures:
+    the height along the element y, the width along z, as for BAR (DIM2 along y: pyNastran's I1 =
+    DIM1 DIM2³/12, and the FREEDLM deck's elevator derivatives, which move from 0.4 % to 1.5 % off
+    Nastran's with BAR's I1 and I2 exchanged); A, I1 and I2 as MYSTRAN 18's equivalent PBARs."""
+    rectangles = _section_rectangles(kind, dims)
     area = sum(dy * dz for _, _, dy, dz in rectangles)
     y0 = sum(y * dy * dz for y, _, dy, dz in rectangles) / area
     z0 = sum(z * dy * dz for _, z, dy, dz in rectangles) / area
