@@ -408,7 +408,7 @@ def _section_torsion(prop, where: str) -> float:
     """J of the PBARL/PBEAML sections pyNastran gets wrong or gives none for. BOX (DIM1 = W, DIM2 = H,
     DIM3 = t of the walls along W, DIM4 = t of the walls along H): Bredt-Batho for the thin-walled closed
     cell on the wall centre lines, J = 4 A_m² / ∮ ds/t with A_m = (W − t4)(H − t3), as Nastran's
-    2 t3 t4 (W − t4)² (H − t3)² / (W t3 + H t4 − t3² − t4²); pyNastran 1.4.1 returns the polar moment
+    2 t3 t4 (W − t4)² (H − t3)² / (W t4 + H t3 − t3² − t4²); pyNastran 1.4.1 returns the polar moment
     I1 + I2 for a PBARL BOX (75 % too stiff for the test section), nothing for a PBEAML BOX and 0 for a
     PBARL BAR. BAR: Saint-Venant's rectangle; ROD, TUBE: polar moments."""
     kind = str(prop.beam_type if prop.type == "PBEAML" else prop.Type).upper()
