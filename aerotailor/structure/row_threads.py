@@ -12,8 +12,6 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 MIN_ROWS = 50_000  # a thread per this many rows at most (a small matrix is not worth starting threads for)
-
-
 _SHARING = 1  # processes running at once on this process's cores (share_cores)
 
 
@@ -38,8 +36,9 @@ def ranks_sharing_cores(node) -> int:
 def share_cores(processes: int) -> int:
     """Divide this machine's cores among ``processes`` processes that run at once (the MPI ranks of a
     parallel DOE on one node): our row threads and every BLAS/OpenMP pool loaded (MKL's, which PARDISO
-    and the Gram-Schmidt products run on, numpy's and scipy's OpenBLAS) get ``cores() // processes``
-    threads each, instead of each rank starting a thread per core. Returns that count."""
+    and the Gram-Schmidt products run on, numpy's and scipy's OpenBLAS) get the cores this process may
+    run on divided by ``processes`` (at least one), instead of each rank starting a thread per core.
+    Returns that count, which :func:`cores` reports from then on."""
     global _SHARING
     _SHARING = max(1, int(processes))
     threads = cores()
