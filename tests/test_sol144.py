@@ -182,10 +182,11 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
     largest = {}
     for row in rows:
         largest[row["coefficient"]] = max(largest.get(row["coefficient"], 0.0), *map(abs, row["values"][:4]))
-    compared = 0
+    compared, nastran_elastic = 0, {}
     for row in rows:
         name = "INTERCEPT" if row["trim_variable"] == "REF. COEFF." else row["trim_variable"]
         coefficient, (unsplined, splined, _, elastic) = row["coefficient"], row["values"][:4]
+        nastran_elastic[(name, coefficient)] = elastic
         if name.startswith("URDD") or coefficient == "CX":
             continue  # no aerodynamic load; the vortex lattice has no CX
         mine = details["derivatives"][name]
@@ -208,10 +209,6 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
     # so the mass and CG agree and the difference is in the table; there, Nastran's RUDDER moves by 1e-4 with
     # only the elevators' yawing moment (ELEV_R's CMZ − ELEV_L's, 0.9 % of either) taken from ours, though ours
     # are within 0.2 and 0.4 % of Nastran's each
-    nastran_elastic = {}
-    for row in rows:
-        name = "INTERCEPT" if row["trim_variable"] == "REF. COEFF." else row["trim_variable"]
-        nastran_elastic[(name, row["coefficient"])] = row["values"][3]
     ours_elastic = {(name, c): v for name, kinds in details["derivatives"].items() for c, v in kinds["elastic"].items()}
     coefficients, free = ("CY", "CZ", "CMX", "CMY", "CMZ"), ("ANGLEA", "SIDES", "ELEV_R", "RUDDER", "AILR_R")
     folded = {"ELEV_R": ("ELEV_L", -1.0), "AILR_R": ("AILR_L", 1.0)}
