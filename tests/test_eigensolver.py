@@ -66,8 +66,9 @@ def test_block_lanczos_matches_dense(free_plate, monkeypatch):
 
 
 def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
-    """Once few wanted pairs are unconverged, steps expand only their residual directions (fewer
-    right-hand sides than the block): the modes are still the dense solver's, their residuals as asked."""
+    """Blocks smaller than the modes asked for, and once few wanted pairs are unconverged, steps that
+    expand only their residual directions (fewer right-hand sides than the block): the modes are still
+    the dense solver's, their residuals as asked."""
     model, k_ff, m_ff = free_plate
     factor = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
     widths = []
@@ -77,7 +78,8 @@ def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
         return factor(rhs, out=out)
 
     values, vectors = block_lanczos(solve, m_ff, 20, SIGMA)
-    assert widths[0] == 20 and min(widths) < 10  # the last steps take fewer right-hand sides
+    # blocks of BLOCK (fewer than the 20 modes asked for), the last steps fewer right-hand sides
+    assert widths[0] == eigensolver.BLOCK < 20 and min(widths) < 10
     monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
     dense = modes_module.normal_modes(model, 20).eigenvalues
     np.testing.assert_allclose(values[6:], dense[6:], rtol=1e-9)

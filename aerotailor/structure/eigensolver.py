@@ -4,9 +4,9 @@ With the shift σ < 0 the matrix K − σM is positive definite even for a free-
 T = (K − σM)⁻¹ M is self-adjoint in the M inner product with eigenvalues θ = 1 / (λ − σ): the lowest λ
 are the largest θ. A block Krylov basis V (Vᵀ M V = I) of T is built with full reorthogonalisation
 (block Gram-Schmidt in place, see :func:`_m_orthonormalize`), so that every step solves p right-hand
-sides at once (one sweep through the factor for all of them, Level-3 BLAS); the projected matrix
-H = Vᵀ M T V gives the Ritz pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖ with B_j the last
-subdiagonal block (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC
+sides at once (one sweep through the factor for all of them, Level-3 BLAS; p = BLOCK by default); the
+projected matrix H = Vᵀ M T V gives the Ritz pairs, and the residual of a Ritz pair (θ, V y) is ‖B_j y_j‖
+with B_j the last subdiagonal block (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC
 Nastran's EIGRL). The last steps expand only the residual directions of the wanted pairs not yet
 converged, fewer right-hand sides than p (see :func:`block_lanczos`).
 When the basis reaches its size limit the best p Ritz vectors restart it.
@@ -360,9 +360,17 @@ def _turn_frontier(basis: np.ndarray, h: np.ndarray, expanded: int, rows: int, d
     return directions.shape[1]
 
 
+BLOCK = 16  # right-hand sides per step: at least the zero-frequency multiplicity of a free-free glider
+# (6 rigid-body and a mechanism per control surface: 12 in the reference study and the G18). A smaller block
+# builds a smaller basis for the same convergence (800k plate, 32 modes: 200 expanded rows with 32 columns,
+# 137 with 16, 106 with 8), so the Gram-Schmidt costs less, while PARDISO's solves, memory-bound at these
+# widths, take about as long in all (5.5-5.8 s for 7 of 32, 10 of 16 or 14 of 8 columns); a block smaller
+# than a multiplicity finds the copies only through rounding (the G18's 12 zero modes with 8: 17 solves)
+
+
 def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, source: str = "model",
-                  block_size: int | None = None, max_blocks: int = 10, tol: float = 1e-6,
-                  max_solves: int = 40) -> tuple[np.ndarray, np.ndarray]:
+                  block_size: int | None = None, max_blocks: int | None = None, tol: float = 1e-6,
+                  max_solves: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Lowest ``n_modes`` eigenpairs (λ ascending, x with xᵀ M x = 1, as columns) of K x = λ M x,
     given ``solve`` = (K − σM)⁻¹ (column blocks). Converged when ‖T x − θ x‖_M ≤ tol θ for every
     wanted pair; the eigenvalues are then exact to about tol² (Rayleigh quotient). The basis is one
@@ -379,8 +387,11 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
     rounding puts into the Ritz vectors (seen: true residuals up to 1.6e-9 θ against estimates of 3e-11 on
     the coarse G18 at tol 1e-10, where whole blocks, which overshoot the tolerance, leave 7e-12)."""
     n = mass.shape[0]
-    p = min(n, block_size or n_modes)
+    p = min(n, block_size or min(n_modes, BLOCK))
+    if max_blocks is None:  # room for 8 n_modes rows (used: 3.3-5.6 n_modes), so that restarts are rare
+        max_blocks = max(10, -(-8 * n_modes // p))
     max_blocks = max(2, min(max_blocks, n // p - 1))
+    max_solves = max_solves or 4 * max_blocks
     capacity = p * (max_blocks + 1)
     apply_mass = MassOperator(mass)
     rng = np.random.default_rng(20261213)
@@ -414,20 +425,21 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
             theta, y = theta[::-1], np.ascontiguousarray(y[:, ::-1])  # descending θ; BLAS needs positive strides
             residuals = h[expanded:rows, :expanded] @ y[:, :n_modes]  # frontier coordinates
             unconverged = np.nonzero(np.linalg.norm(residuals, axis=0) > tol * np.abs(theta[:n_modes]))[0]
-            if len(unconverged) == 0 or solves >= max_solves:
+            missing = max(0, n_modes - expanded)  # Ritz pairs not there yet (a block smaller than n_modes)
+            if (len(unconverged) == 0 and not missing) or solves >= max_solves:
                 break
             width = rows - expanded
-            if tol >= PARTIAL_TOL:
+            if tol >= PARTIAL_TOL and not missing:
                 width = _turn_frontier(basis, h, expanded, rows, residuals[:, unconverged], mass_block)
             ready = ready and width == rows - expanded
             if rows + width > capacity:
                 break
-        vectors = product(np.ascontiguousarray(y[:, :p]), basis[:expanded], transpose_a=True)
-        if len(unconverged) == 0:
+        vectors = product(np.ascontiguousarray(y[:, :max(p, n_modes)]), basis[:expanded], transpose_a=True)
+        if len(unconverged) == 0 and not missing:
             break
         if solves >= max_solves:
             raise EigenError(f"{source}: the eigen solution did not converge in {solves} block solves "
-                             f"({n_modes - len(unconverged)} of {n_modes} modes); ask for fewer modes")
-        basis[:p] = vectors  # restart from the best p Ritz vectors
+                             f"({n_modes - len(unconverged) - missing} of {n_modes} modes); ask for fewer modes")
+        basis[:p] = vectors[:p]  # restart from the best p Ritz vectors
     keep = theta[:n_modes] > 1e-12 * theta[0]  # θ = 0: massless directions (infinite λ) are not modes
     return sigma + 1.0 / theta[:n_modes][keep], vectors[:n_modes][keep].T
