@@ -24,6 +24,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from threadpoolctl import ThreadpoolController
 
 from aerotailor.errors import InputError
 from aerotailor.structure.mkl import product, solve_upper_transposed
@@ -399,6 +400,7 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
     rng.random(out=basis[:p])  # a uniform start block: 0.10 s where normal deviates took 0.39 s at 839k DOF
     basis[:p] -= 0.5
     mass_block = np.empty((p, n))  # M times the rows to expand: the next solve's right-hand sides
+    pools = ThreadpoolController()
     solves = 0
     while True:
         _m_orthonormalize(basis[:p], mass_block, apply_mass, rng)
@@ -421,7 +423,9 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
             if ready:
                 whole_start = expanded
             expanded, rows = expanded + width, rows + width
-            theta, y = la.eigh(0.5 * (h[:expanded, :expanded] + h[:expanded, :expanded].T))
+            with pools.limit(limits=1, user_api="blas"):  # threads on a tiny eigh only contend with
+                # PARDISO's still spinning ones: 0.18-0.28 s of the plate's ten, 0.013 s on one thread
+                theta, y = la.eigh(0.5 * (h[:expanded, :expanded] + h[:expanded, :expanded].T))
             theta, y = theta[::-1], np.ascontiguousarray(y[:, ::-1])  # descending θ; BLAS needs positive strides
             residuals = h[expanded:rows, :expanded] @ y[:, :n_modes]  # frontier coordinates
             unconverged = np.nonzero(np.linalg.norm(residuals, axis=0) > tol * np.abs(theta[:n_modes]))[0]
