@@ -392,7 +392,7 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
     if max_blocks is None:  # room for 8 n_modes rows (used: 3.3-5.6 n_modes), so that restarts are rare
         max_blocks = max(10, -(-8 * n_modes // p))
     max_blocks = max(2, min(max_blocks, n // p - 1))
-    max_solves = max_solves or 4 * max_blocks
+    max_solves = max_solves or max(40, 4 * max_blocks)  # 40 as before for small bases, which restart often
     capacity = p * (max_blocks + 1)
     apply_mass = MassOperator(mass)
     rng = np.random.default_rng(20261213)
