@@ -89,6 +89,30 @@ def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
     np.testing.assert_allclose(vectors.T @ (m_ff @ vectors), np.eye(20), atol=1e-8)
 
 
+def test_restart_keeps_the_wanted_pairs(free_plate, monkeypatch):
+    """A basis too small for the Krylov space that 20 modes need in blocks of 8 (36 rows) restarts from its
+    20 best Ritz vectors: the dense solver's modes, M-orthonormal, with the residuals asked for. (Restarted
+    from only the block's 8 best vectors, it never got past 8 of 20; kept with their projection, a thick
+    restart, the true residuals reached 1.3e-5 against the tolerance 1e-6.)"""
+    model, k_ff, m_ff = free_plate
+    factor = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
+    widths = []
+
+    def solve(rhs, out=None):
+        widths.append(rhs.shape[1])
+        return factor(rhs, out=out)
+
+    values, vectors = block_lanczos(solve, m_ff, 20, SIGMA, block_size=8, max_blocks=3)
+    assert sum(widths) > 36  # more rows expanded than the basis holds: it restarted
+    monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
+    dense = modes_module.normal_modes(model, 20).eigenvalues
+    np.testing.assert_allclose(values[6:], dense[6:], rtol=1e-9)
+    shifted = factor(np.asfortranarray(m_ff @ vectors)) - vectors / (values - SIGMA)  # T x − θ x
+    residual = np.sqrt(np.einsum("im,im->m", shifted, m_ff @ shifted)) * (values - SIGMA)
+    assert residual[6:].max() <= 1e-6
+    np.testing.assert_allclose(vectors.T @ (m_ff @ vectors), np.eye(20), atol=1e-8)
+
+
 def test_superlu_fallback_gives_the_same_modes(free_plate, monkeypatch):
     _, k_ff, m_ff = free_plate
     values, _ = block_lanczos(factorize(k_ff - SIGMA * m_ff, "plate", SIGMA), m_ff, 12, SIGMA)

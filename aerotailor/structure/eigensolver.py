@@ -9,7 +9,7 @@ projected matrix H = Vᵀ M T V gives the Ritz pairs, and the residual of a Ritz
 with B_j the last subdiagonal block (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228, the method of MSC
 Nastran's EIGRL). The last steps expand only the residual directions of the wanted pairs not yet
 converged, fewer right-hand sides than p (see :func:`block_lanczos`).
-When the basis reaches its size limit the best p Ritz vectors restart it.
+When the basis reaches its size limit its best Ritz vectors restart it.
 
 The factorisation is PARDISO (Intel MKL, :mod:`aerotailor.structure.pardiso`, symmetric positive definite)
 where it is installed, SuperLU otherwise.
@@ -393,57 +393,61 @@ def block_lanczos(solve: Solver, mass: sp.spmatrix, n_modes: int, sigma: float, 
         max_blocks = max(10, -(-8 * n_modes // p))
     max_blocks = max(2, min(max_blocks, n // p - 1))
     max_solves = max_solves or max(40, 4 * max_blocks)  # 40 as before for small bases, which restart often
-    capacity = p * (max_blocks + 1)
+    capacity = min(n, max(p * (max_blocks + 1), 3 * max(p, n_modes)))  # a restart keeps n_modes, then expands
     apply_mass = MassOperator(mass)
     rng = np.random.default_rng(20261213)
     basis = np.empty((capacity, n))
     rng.random(out=basis[:p])  # a uniform start block: 0.10 s where normal deviates took 0.39 s at 839k DOF
     basis[:p] -= 0.5
-    mass_block = np.empty((p, n))  # M times the rows to expand: the next solve's right-hand sides
+    mass_block = np.empty((max(p, n_modes), n))  # M times the rows to expand (p, after a restart n_modes)
     pools = ThreadpoolController()
     solves = 0
+    _m_orthonormalize(basis[:p], mass_block[:p], apply_mass, rng)
+    h = np.zeros((capacity, capacity))  # h[i, j]: row i's coefficient in T (row j), for expanded rows j
+    expanded, rows, width = 0, p, p  # rows [0, expanded) expanded, [expanded, rows) the frontier
+    ready = True  # mass_block holds M times the rows to expand
+    whole_start = 0  # where the last whole-frontier expansion began: T of a frontier row lies in the
+    # rows from there on (the frontier's creators, expanded since, and the frontier), in exact arithmetic
     while True:
-        _m_orthonormalize(basis[:p], mass_block, apply_mass, rng)
-        h = np.zeros((capacity, capacity))  # h[i, j]: row i's coefficient in T (row j), for expanded rows j
-        expanded, rows, width = 0, p, p  # rows [0, expanded) expanded, [expanded, rows) the frontier
-        ready = True  # mass_block holds M times the rows to expand
-        whole_start = 0  # where the last whole-frontier expansion began: T of a frontier row lies in the
-        # rows from there on (the frontier's creators, expanded since, and the frontier), in exact arithmetic
-        while True:
-            if not ready:
-                apply_mass(basis[expanded:expanded + width], out=mass_block[:width])
-            solve(mass_block[:width].T, out=basis[rows:rows + width].T)
-            solves += 1
-            coefficients, r = _m_orthonormalize(basis[:rows + width], mass_block[:width], apply_mass, rng,
-                                                local_start=whole_start)
-            h[:rows, expanded:expanded + width] = coefficients
-            h[rows:rows + width, expanded:expanded + width] = r
-            # a whole frontier expanded leaves the new block as the frontier, its M-product in mass_block
-            ready = width == rows - expanded
-            if ready:
-                whole_start = expanded
-            expanded, rows = expanded + width, rows + width
-            with pools.limit(limits=1, user_api="blas"):  # threads on a tiny eigh only contend with
-                # PARDISO's still spinning ones: 0.18-0.28 s of the plate's ten, 0.013 s on one thread
-                theta, y = la.eigh(0.5 * (h[:expanded, :expanded] + h[:expanded, :expanded].T))
-            theta, y = theta[::-1], np.ascontiguousarray(y[:, ::-1])  # descending θ; BLAS needs positive strides
-            residuals = h[expanded:rows, :expanded] @ y[:, :n_modes]  # frontier coordinates
-            unconverged = np.nonzero(np.linalg.norm(residuals, axis=0) > tol * np.abs(theta[:n_modes]))[0]
-            missing = max(0, n_modes - expanded)  # Ritz pairs not there yet (a block smaller than n_modes)
-            if (len(unconverged) == 0 and not missing) or solves >= max_solves:
-                break
-            width = rows - expanded
-            if tol >= PARTIAL_TOL and not missing:
-                width = _turn_frontier(basis, h, expanded, rows, residuals[:, unconverged], mass_block)
-            ready = ready and width == rows - expanded
-            if rows + width > capacity:
-                break
-        vectors = product(np.ascontiguousarray(y[:, :max(p, n_modes)]), basis[:expanded], transpose_a=True)
+        if not ready:
+            apply_mass(basis[expanded:expanded + width], out=mass_block[:width])
+        solve(mass_block[:width].T, out=basis[rows:rows + width].T)
+        solves += 1
+        coefficients, r = _m_orthonormalize(basis[:rows + width], mass_block[:width], apply_mass, rng,
+                                            local_start=whole_start)
+        h[:rows, expanded:expanded + width] = coefficients
+        h[rows:rows + width, expanded:expanded + width] = r
+        # a whole frontier expanded leaves the new block as the frontier, its M-product in mass_block
+        ready = width == rows - expanded
+        if ready:
+            whole_start = expanded
+        expanded, rows = expanded + width, rows + width
+        with pools.limit(limits=1, user_api="blas"):  # threads on a tiny eigh only contend with
+            # PARDISO's still spinning ones: 0.18-0.28 s of the plate's ten, 0.013 s on one thread
+            theta, y = la.eigh(0.5 * (h[:expanded, :expanded] + h[:expanded, :expanded].T))
+        theta, y = theta[::-1], np.ascontiguousarray(y[:, ::-1])  # descending θ; BLAS needs positive strides
+        residuals = h[expanded:rows, :expanded] @ y[:, :n_modes]  # frontier coordinates
+        unconverged = np.nonzero(np.linalg.norm(residuals, axis=0) > tol * np.abs(theta[:n_modes]))[0]
+        missing = max(0, n_modes - expanded)  # Ritz pairs not there yet (a block smaller than n_modes)
         if len(unconverged) == 0 and not missing:
             break
         if solves >= max_solves:
             raise EigenError(f"{source}: the eigen solution did not converge in {solves} block solves "
                              f"({n_modes - len(unconverged) - missing} of {n_modes} modes); ask for fewer modes")
-        basis[:p] = vectors[:p]  # restart from the best p Ritz vectors
+        width = rows - expanded
+        if tol >= PARTIAL_TOL and not missing:
+            width = _turn_frontier(basis, h, expanded, rows, residuals[:, unconverged], mass_block)
+        ready = ready and width == rows - expanded
+        if rows + width > capacity:
+            # restart from the best Ritz vectors, as many as are wanted (at least p), as one start block of
+            # their number (fewer lose the others; kept with their projection instead, a thick restart, they
+            # carry h's asymmetry, the solves' rounding of ~1e-9 of the largest θ, as an error in T X that the
+            # residual estimate no longer sees: true residuals of 1.3e-5 θ seen against the 1e-6 asked for)
+            start = min(expanded, max(p, n_modes))
+            basis[:start] = product(np.ascontiguousarray(y[:, :start]), basis[:expanded], transpose_a=True)
+            _m_orthonormalize(basis[:start], mass_block[:start], apply_mass, rng)
+            h[:] = 0.0
+            expanded, rows, width, ready, whole_start = 0, start, start, True, 0
+    vectors = product(np.ascontiguousarray(y[:, :n_modes]), basis[:expanded], transpose_a=True)
     keep = theta[:n_modes] > 1e-12 * theta[0]  # θ = 0: massless directions (infinite λ) are not modes
     return sigma + 1.0 / theta[:n_modes][keep], vectors[:n_modes][keep].T
