@@ -90,10 +90,10 @@ def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
 
 
 def test_restart_keeps_the_wanted_pairs(free_plate, monkeypatch):
-    """A basis too small for the Krylov space that 20 modes need in blocks of 8 (36 rows) restarts from its
-    20 best Ritz vectors: the dense solver's modes, M-orthonormal, with the residuals asked for. (Restarted
-    from only the block's 8 best vectors, it never got past 8 of 20; kept with their projection, a thick
-    restart, the true residuals reached 1.3e-5 against the tolerance 1e-6.)"""
+    """A basis too small for the Krylov space that 20 modes need in blocks of 8 (60 rows: room for three
+    blocks of the 20 wanted) restarts from its 20 best Ritz vectors: the dense solver's modes, M-orthonormal,
+    with the residuals asked for. (Restarted from only the block's 8 best vectors, it never got past 8 of
+    20; kept with their projection, a thick restart, the true residuals reached 1.3e-5 against the 1e-6.)"""
     model, k_ff, m_ff = free_plate
     factor = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
     widths = []
@@ -103,7 +103,7 @@ def test_restart_keeps_the_wanted_pairs(free_plate, monkeypatch):
         return factor(rhs, out=out)
 
     values, vectors = block_lanczos(solve, m_ff, 20, SIGMA, block_size=8, max_blocks=3)
-    assert sum(widths) > 36  # more rows expanded than the basis holds: it restarted
+    assert sum(widths) > 60  # more rows expanded than the basis holds: it restarted
     monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
     dense = modes_module.normal_modes(model, 20).eigenvalues
     np.testing.assert_allclose(values[6:], dense[6:], rtol=1e-9)
