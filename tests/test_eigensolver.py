@@ -65,10 +65,9 @@ def test_block_lanczos_matches_dense(free_plate, monkeypatch):
     np.testing.assert_allclose(overlap, 1.0, atol=1e-8)
 
 
-def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
-    """Blocks smaller than the modes asked for, and once few wanted pairs are unconverged, steps that
-    expand only their residual directions (fewer right-hand sides than the block): the modes are still
-    the dense solver's, their residuals as asked."""
+def _lanczos_against_dense(free_plate, monkeypatch, **options) -> list[int]:
+    """20 modes of the free plate by block_lanczos(``options``), asserted to be the dense solver's, with
+    the residuals ‖T x − θ x‖_M ≤ 1e-6 θ asked for and M-orthonormal; returns each solve's width."""
     model, k_ff, m_ff = free_plate
     factor = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
     widths = []
@@ -77,9 +76,7 @@ def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
         widths.append(rhs.shape[1])
         return factor(rhs, out=out)
 
-    values, vectors = block_lanczos(solve, m_ff, 20, SIGMA)
-    # blocks of BLOCK (fewer than the 20 modes asked for), the last steps fewer right-hand sides
-    assert widths[0] == eigensolver.BLOCK < 20 and min(widths) < 10
+    values, vectors = block_lanczos(solve, m_ff, 20, SIGMA, **options)
     monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
     dense = modes_module.normal_modes(model, 20).eigenvalues
     np.testing.assert_allclose(values[6:], dense[6:], rtol=1e-9)
@@ -87,6 +84,16 @@ def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
     residual = np.sqrt(np.einsum("im,im->m", shifted, m_ff @ shifted)) * (values - SIGMA)
     assert residual[6:].max() <= 1e-6
     np.testing.assert_allclose(vectors.T @ (m_ff @ vectors), np.eye(20), atol=1e-8)
+    return widths
+
+
+def test_partial_blocks_give_the_dense_modes(free_plate, monkeypatch):
+    """Blocks smaller than the modes asked for, and once few wanted pairs are unconverged, steps that
+    expand only their residual directions (fewer right-hand sides than the block): the modes are still
+    the dense solver's, their residuals as asked."""
+    widths = _lanczos_against_dense(free_plate, monkeypatch)
+    # blocks of BLOCK (fewer than the 20 modes asked for), the last steps fewer right-hand sides
+    assert widths[0] == eigensolver.BLOCK < 20 and min(widths) < 10
 
 
 def test_restart_keeps_the_wanted_pairs(free_plate, monkeypatch):
@@ -94,23 +101,8 @@ def test_restart_keeps_the_wanted_pairs(free_plate, monkeypatch):
     blocks of the 20 wanted) restarts from its 20 best Ritz vectors: the dense solver's modes, M-orthonormal,
     with the residuals asked for. (Restarted from only the block's 8 best vectors, it never got past 8 of
     20; kept with their projection, a thick restart, the true residuals reached 1.3e-5 against the 1e-6.)"""
-    model, k_ff, m_ff = free_plate
-    factor = factorize(k_ff - SIGMA * m_ff, "plate", SIGMA)
-    widths = []
-
-    def solve(rhs, out=None):
-        widths.append(rhs.shape[1])
-        return factor(rhs, out=out)
-
-    values, vectors = block_lanczos(solve, m_ff, 20, SIGMA, block_size=8, max_blocks=3)
+    widths = _lanczos_against_dense(free_plate, monkeypatch, block_size=8, max_blocks=3)
     assert sum(widths) > 60  # more rows expanded than the basis holds: it restarted
-    monkeypatch.setattr(modes_module, "DENSE_LIMIT", 10**6)
-    dense = modes_module.normal_modes(model, 20).eigenvalues
-    np.testing.assert_allclose(values[6:], dense[6:], rtol=1e-9)
-    shifted = factor(np.asfortranarray(m_ff @ vectors)) - vectors / (values - SIGMA)  # T x − θ x
-    residual = np.sqrt(np.einsum("im,im->m", shifted, m_ff @ shifted)) * (values - SIGMA)
-    assert residual[6:].max() <= 1e-6
-    np.testing.assert_allclose(vectors.T @ (m_ff @ vectors), np.eye(20), atol=1e-8)
 
 
 def test_superlu_fallback_gives_the_same_modes(free_plate, monkeypatch):
