@@ -107,7 +107,7 @@ def test_cbeam_with_library_sections(tmp_path, card) -> None:
     both planes against Euler-Bernoulli with I = b h³/12 and h b³/12."""
     deck = new_deck()
     aluminium(deck)
-    b, h = 0.02, 0.01  # DIM1 along the element y (plane 1), DIM2 along z
+    b, h = 0.02, 0.01  # DIM1 across (along the element z), DIM2 the height (along y, plane 1)
     ids = np.arange(1, 22)
     for k, gid in enumerate(ids):
         deck.add_grid(int(gid), [k / 20, 0.0, 0.0])
@@ -122,7 +122,7 @@ def test_cbeam_with_library_sections(tmp_path, card) -> None:
     deck.add_spc1(1, "123456", [1])
     modes = _modes(deck, tmp_path / "bar.bdf", 2)
     area = b * h
-    # plane 1 (x-y) bends about z: I1 = h b³/12; plane 2: I2 = b h³/12
+    # plane 1 (x-y) bends about z: I1 = b h³/12; plane 2: I2 = h b³/12
     expected = sorted(beam_frequency(CANTILEVER[0], E * i, RHO * area, 1.0) for i in (h * b**3 / 12, b * h**3 / 12))
     np.testing.assert_allclose(modes.frequencies_hz, expected, rtol=0.01)
 
@@ -282,29 +282,6 @@ def test_mpc_equation_ties_two_springs(tmp_path) -> None:
     path.write_text(path.read_text().replace("SPC = 1", "SPC = 1\nMPC = 7"))
     frequency = normal_modes(read_structure(path), 1).frequencies_hz[0]
     assert frequency == pytest.approx(np.sqrt(4000.0 / 3.0) / (2 * np.pi), rel=1e-9)
-
-
-# PBARL open sections against MYSTRAN 18's equivalent PBAR of the same card (printed to five digits):
-# DIMs, then A, I1, I2, J; MYSTRAN's J of the I takes the web between the flanges' mid-lines (ours: between them)
-MYSTRAN_SECTIONS = {
-    "T2": ([0.08, 0.03, 0.004, 0.004], [4.2400e-04, 2.3946e-08, 1.7081e-07, 2.2613e-09]),
-    "T": ([0.2, 0.3, 0.02, 0.01], [6.8000e-03, 5.5485e-05, 1.3357e-05, 6.2667e-07]),
-    "I": ([0.4, 0.2, 0.3, 0.01, 0.02, 0.03], [1.6500e-02, 4.4131e-04, 8.0862e-05, 3.3583e-06]),
-    "H": ([0.1, 0.2, 0.3, 0.01], [6.1000e-02, 4.5001e-04, 6.5083e-04, 2.0003e-04]),
-}
-
-
-@pytest.mark.parametrize("kind", sorted(MYSTRAN_SECTIONS))
-def test_open_sections_as_mystran(kind) -> None:
-    """A, I1, I2 and J of the PBARL sections pyNastran computes none for, in Nastran's section axes (the
-    height along the element y), equal MYSTRAN 18's equivalent PBARs: to their five printed digits (J of
-    the I within 0.5 %)."""
-    from aerotailor.nastran.structure_reader import _rectangles_section
-
-    dims, expected = MYSTRAN_SECTIONS[kind]
-    ours = _rectangles_section(kind, np.array(dims))
-    np.testing.assert_allclose(ours[:3], expected[:3], rtol=5e-5)
-    assert ours[3] == pytest.approx(expected[3], rel=5e-3 if kind == "I" else 5e-5)
 
 
 def test_t2_section_properties(tmp_path) -> None:

@@ -47,6 +47,73 @@ def test_written_composite_deck_against_mystran(tmp_path) -> None:
     np.testing.assert_allclose(ours, reference, rtol=0.005)
 
 
+LIBRARY_SECTIONS = {"BAR": [0.02, 0.05], "BOX": [0.04, 0.05, 0.003, 0.004], "CHAN": [0.03, 0.05, 0.003, 0.004],
+                    "H": [0.03, 0.008, 0.05, 0.004], "I": [0.05, 0.03, 0.04, 0.003, 0.004, 0.005],
+                    "I1": [0.03, 0.003, 0.04, 0.05], "TUBE2": [0.02, 0.002]}
+
+
+def _cantilever_deck(tmp_path, name: str, section, length: float, skew_rod: bool = False):
+    """A cantilever of 20 CBARs along x (torsion held), its lowest four modes asked for; ``section`` is a
+    PBARL (type, dims) or PBAR keyword arguments; ``skew_rod``: a rod from the tip to ground along (0, 1, 1),
+    which makes the frequencies depend on how the principal axes lie."""
+    deck = new_deck(coupled_mass=False)
+    aluminium(deck)
+    if isinstance(section, dict):
+        deck.add_pbar(1, 1, **section)
+    else:
+        deck.add_pbarl(1, 1, *section)
+    for k in range(21):
+        deck.add_grid(k + 1, [length * k / 20, 0.0, 0.0])
+    for k in range(20):
+        deck.add_cbar(k + 1, 1, [k + 1, k + 2], [0.0, 1.0, 0.0], None)
+    grounded = [1]
+    if skew_rod:
+        deck.add_grid(100, [length, 0.3, 0.3])
+        deck.add_prod(2, 1, A=2e-7, j=0.0)
+        deck.add_crod(50, 2, [21, 100])
+        grounded.append(100)
+    deck.add_spc1(1, "123456", grounded)
+    deck.add_spc1(1, "4", list(range(2, 22)))
+    bulk = tmp_path / f"{name}_bulk.bdf"
+    deck.write_bdf(str(bulk), write_header=False, enddata=True)
+    path = tmp_path / f"{name}.bdf"
+    path.write_text("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL   1                       4\n"
+                    + bulk.read_text())
+    return path
+
+
+@pytest.mark.parametrize("kind", sorted(LIBRARY_SECTIONS))
+def test_library_sections_against_mystran(tmp_path, kind) -> None:
+    """A stubby PBARL cantilever (0.3 m, 6-7.5 section depths; shear deformation lowers the fourth frequency
+    by up to a third against shear-rigid bending) gives MYSTRAN 18's four lowest frequencies to its
+    seven printed digits: the same section constants and shear factors (aerotailor.structure.beam_sections).
+    Not here: T, T1, T2 and CROSS, whose MYSTRAN shear factors could not be identified (ours are shear-rigid:
+    +1 to +26 % on this beam), and CHAN1, whose MYSTRAN I2 is inconsistent with its own section."""
+    deck = _cantilever_deck(tmp_path, kind.lower(), (kind, LIBRARY_SECTIONS[kind]), 0.3)
+    reference = run_mystran(deck, tmp_path / "mystran")
+    ours = normal_modes(read_structure(deck), 4).frequencies_hz
+    np.testing.assert_allclose(ours, reference, rtol=2e-6)
+
+
+def test_product_of_inertia_against_mystran(tmp_path) -> None:
+    """A Z-section cantilever (I12 ≠ 0) with a skew rod at its tip: PBARL Z and a PBAR with the opposite I12
+    each give MYSTRAN's frequencies to its printed digits, and the sign of I12 moves the first by a factor
+    2 (49.6 against 22.9 Hz): the same principal axes and the same sign convention as MYSTRAN."""
+    from aerotailor.structure.beam_sections import section_constants
+
+    dims = [0.03, 0.004, 0.04, 0.05]
+    section = section_constants("Z", dims)
+    flipped = {"A": section.area, "i1": section.i1, "i2": section.i2, "i12": -section.i12, "j": section.torsion}
+    first = {}
+    for name, card in (("pbarl", ("Z", dims)), ("flipped", flipped)):
+        deck = _cantilever_deck(tmp_path, name, card, 1.0, skew_rod=True)
+        reference = run_mystran(deck, tmp_path / f"mystran_{name}")
+        ours = normal_modes(read_structure(deck), 4).frequencies_hz
+        np.testing.assert_allclose(ours, reference, rtol=2e-5)  # the PBAR's constants printed to 8 digits
+        first[name] = ours[0]
+    assert first["pbarl"] > 2 * first["flipped"]
+
+
 def _glider_variant(tmp_path, density: str, lock_hinges: bool):
     """The G18 deck as aerotailor writes it, with its RBE3 spiders as RBE2s (MYSTRAN 18's RBE3 is wrong for
     them: :func:`aerotailor.nastran.mystran.rbe3_as_rbe2`)."""

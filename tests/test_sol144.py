@@ -128,9 +128,10 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
       and AILR_L = −1 AILR_R (both vendors; the ELEV hinge axes are the mirror images −y and +y, so what
       Nastran solved is the symmetric elevator). Ours follows the cards (checked on the deck as it is), and
       is compared with Nastran's numbers on the deck with the coefficients Nastran applied.
-    - Trim (MSC): ANGLEA and ELEV_R within 2 % (−0.04 % and −0.65 % seen), SIDES, AILR_R and URDD1 to 1e-4
+    - Trim (MSC): ANGLEA and ELEV_R within 2 % (−0.02 % and −0.06 % seen; −0.04 and −0.65 % with its PBARL
+      hinge fittings, 2 m deep bars, shear-rigid instead of Nastran's K = 5/6), SIDES, AILR_R and URDD1 to 1e-4
       absolute (as reference.json compares values below 1e-3). Not asserted: RUDDER, 1.01e-4 (Nastran)
-      against −0.23e-4 (ours), 1.2e-4 apart. In level flight of this mirror-symmetric airframe (every grid
+      against −0.25e-4 (ours), 1.3e-4 apart. In level flight of this mirror-symmetric airframe (every grid
       has its mirror image to 6e-6) the lateral trim balances the symmetry-breaking cross terms below
       (yawing moments of order 1e-6), which differ between the codes by 15-25 %; the direct terms agree
       within 0.3 %. The deck's asymmetries: the wing-fuselage RBE2s (8-10 join 123, 14, 18, 19 join
@@ -140,12 +141,12 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
       differently is not found. How little it takes (asserted): Nastran's elastic derivatives with our
       inertial side give Nastran's trim (RUDDER 1.025e-4, ANGLEA within 1.3e-5), so the difference is in the
       derivatives; there, the elevators' yawing moment ELEV_R CMZ − ELEV_L CMZ (−7.49e-5, 0.9 % of either
-      term, ours −6.12e-5 from terms within +0.19 and +0.36 % of Nastran's) alone moves RUDDER to
-      2.06e-4: a 0.2-0.4 % difference in an elastic derivative, a fifth of the 2 % the derivatives are held
-      to, moves RUDDER by its whole tolerance.
+      term, ours −6.09e-5 from terms within −0.09 and +0.08 % of Nastran's) alone moves RUDDER to
+      2.08e-4: a 0.1 % difference in an elastic derivative, a twentieth of the 2 % the derivatives are
+      held to, moves RUDDER by its whole tolerance.
     - Derivatives, per coefficient on its largest entry L: rigid unsplined to 1e-5 (the boxes' forces; 1e-6
       seen), rigid splined against Nastran's splined to 1e-3 (Nastran's splined differ from its unsplined by
-      up to 1.2e-4, ours not at all), elastic unrestrained within 2 % (0.3 % seen at worst, AILR CMZ 1.2 %),
+      up to 1.2e-4, ours not at all), elastic unrestrained within 2 % (0.45 % seen at worst, AILR CMZ 1.2 %),
       entries below 1e-3 L to 1e-4 L absolute. The cross terms of the symmetric motions (ANGLEA, PITCH) into
       CY, CMX and CMZ exist only through the laminates' mirror asymmetry: below 1e-3 of the direct terms in
       both codes (asserted), their values not compared (ours 15-25 % from Nastran's: PITCH CY 0.00248
@@ -208,7 +209,7 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
     # and AILR_L = AILR_R folded in; b: the inertial side) with Nastran's table and our b gives Nastran's trim,
     # so the mass and CG agree and the difference is in the table; there, Nastran's RUDDER moves by 1e-4 with
     # only the elevators' yawing moment (ELEV_R's CMZ − ELEV_L's, 0.9 % of either) taken from ours, though ours
-    # are within 0.2 and 0.4 % of Nastran's each
+    # are within 0.1 % of Nastran's each
     ours_elastic = {(name, c): v for name, kinds in details["derivatives"].items() for c, v in kinds["elastic"].items()}
     coefficients, free = ("CY", "CZ", "CMX", "CMY", "CMZ"), ("ANGLEA", "SIDES", "ELEV_R", "RUDDER", "AILR_R")
     folded = {"ELEV_R": ("ELEV_L", -1.0), "AILR_R": ("AILR_L", 1.0)}

@@ -9,6 +9,7 @@ aside for normal modes; any other card is an error that lists them all.
 
 from __future__ import annotations
 
+from dataclasses import astuple
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,7 @@ from aerotailor.errors import InputError
 from aerotailor.materials import Ply
 from aerotailor.nastran.laminate_cards import laminate_from_pcomp
 from aerotailor.structure.beam import skew
+from aerotailor.structure.beam_sections import section_constants
 from aerotailor.structure.model import Beams, PointMasses, Points, RigidLinks, Shells, Springs, StructuralModel
 from aerotailor.structure.shell import element_frames, mcid_normal_to_element
 
@@ -356,99 +358,22 @@ def _read_shells(model: BDF, elements: list, source: str, points: Points) -> She
     )
 
 
-OWN_TORSION = ("BOX", "BAR", "ROD", "TUBE")  # sections whose J is computed here, not by pyNastran
-RECTANGLE_SECTIONS = ("T2", "T", "I", "H")  # open sections computed here from their rectangles (pyNastran has none)
-
-
-def _dims(prop) -> np.ndarray:
-    return np.asarray(prop.dim[0] if prop.type == "PBEAML" else prop.dim, dtype=float).ravel()
-
-
-def _section_rectangles(kind: str, dims: np.ndarray) -> list[tuple[float, float, float, float]]:
-    """The rectangles (centre y, centre z, extent along y, extent along z) of a PBARL open section, the
-    height along the element y (Nastran's PBARL figures). T2: DIM1 flange width, DIM2 height, DIM3 flange
-    thickness, DIM4 web thickness, the flange at the bottom; T: the same with the flange at the top; I:
-    DIM1 height, DIM2 and DIM3 bottom and top flange widths, DIM4 web thickness, DIM5 and DIM6 bottom and
-    top flange thicknesses; H: DIM1 the web's length between the two flanges, DIM2 the two flanges'
-    thickness together, DIM3 their height, DIM4 the web's thickness."""
-    if kind in ("T2", "T"):
-        width, height, flange, web = dims[:4]
-        at = 0.5 * flange if kind == "T2" else height - 0.5 * flange
-        web_at = flange + 0.5 * (height - flange) if kind == "T2" else 0.5 * (height - flange)
-        return [(at, 0.0, flange, width), (web_at, 0.0, height - flange, web)]
-    if kind == "I":
-        height, bottom, top, web, t_bottom, t_top = dims[:6]
-        inner = height - t_bottom - t_top
-        return [(0.5 * t_bottom, 0.0, t_bottom, bottom), (height - 0.5 * t_top, 0.0, t_top, top),
-                (t_bottom + 0.5 * inner, 0.0, inner, web)]
-    if kind == "H":
-        gap, flanges, height, web = dims[:4]
-        side = 0.5 * (gap + 0.5 * flanges)
-        return [(0.0, -side, height, 0.5 * flanges), (0.0, side, height, 0.5 * flanges), (0.0, 0.0, web, gap)]
-    raise InputError(f"section {kind}: not a rectangle section")
-
-
-def _rectangles_section(kind: str, dims: np.ndarray) -> tuple[float, float, float, float]:
-    """A, I1 (= ∫y² dA, plane 1), I2 (= ∫z² dA) about the centroid and J = Σ b t³/3 (open thin-walled) of
-    a section of rectangles (:func:`_section_rectangles`), in the section axes of Nastran's PBARL figures:
-    the height along the element y, the width along z, as for BAR (DIM2 along y: pyNastran's I1 =
-    DIM1 DIM2³/12, and the FREEDLM deck's elevator derivatives, which move from 0.4 % to 1.5 % off
-    Nastran's with BAR's I1 and I2 exchanged); A, I1 and I2 as MYSTRAN 18's equivalent PBARs."""
-    rectangles = _section_rectangles(kind, dims)
-    area = sum(dy * dz for _, _, dy, dz in rectangles)
-    y0 = sum(y * dy * dz for y, _, dy, dz in rectangles) / area
-    z0 = sum(z * dy * dz for _, z, dy, dz in rectangles) / area
-    i1 = sum(dz * dy**3 / 12 + dy * dz * (y - y0) ** 2 for y, _, dy, dz in rectangles)
-    i2 = sum(dy * dz**3 / 12 + dy * dz * (z - z0) ** 2 for _, z, dy, dz in rectangles)
-    torsion = sum(max(dy, dz) * min(dy, dz) ** 3 / 3 for _, _, dy, dz in rectangles)
-    return float(area), float(i1), float(i2), float(torsion)
-
-
-def _section_torsion(prop, where: str) -> float:
-    """J of the PBARL/PBEAML sections pyNastran gets wrong or gives none for. BOX (DIM1 = W, DIM2 = H,
-    DIM3 = t of the walls along W, DIM4 = t of the walls along H): Bredt-Batho for the thin-walled closed
-    cell on the wall centre lines, J = 4 A_m² / ∮ ds/t with A_m = (W − t4)(H − t3), as Nastran's
-    2 t3 t4 (W − t4)² (H − t3)² / (W t4 + H t3 − t3² − t4²); pyNastran 1.4.1 returns the polar moment
-    I1 + I2 for a PBARL BOX (75 % too stiff for the test section), nothing for a PBEAML BOX and 0 for a
-    PBARL BAR. BAR: Saint-Venant's rectangle; ROD, TUBE: polar moments."""
-    kind = str(prop.beam_type if prop.type == "PBEAML" else prop.Type).upper()
-    dims = np.asarray(prop.dim[0] if prop.type == "PBEAML" else prop.dim, dtype=float).ravel()
-    if kind == "BOX":
-        width, height, t_width, t_height = dims[:4]
-        enclosed = (width - t_height) * (height - t_width)
-        path = 2.0 * (width - t_height) / t_width + 2.0 * (height - t_width) / t_height
-        return float(4.0 * enclosed**2 / path)
-    if kind == "BAR":  # Saint-Venant's rectangle, a >= b (Roark, table 10.1, case 4)
-        a, b = max(dims[:2]), min(dims[:2])
-        return float(a * b**3 * (1.0 / 3.0 - 0.21 * b / a * (1.0 - b**4 / (12.0 * a**4))))
-    if kind == "ROD":
-        return float(np.pi * dims[0] ** 4 / 2.0)
-    if kind == "TUBE":
-        return float(np.pi * (dims[0] ** 4 - dims[1] ** 4) / 2.0)
-    raise InputError(f"{where}: section {kind} has no torsion constant J here (pyNastran gives none); "
-                     "use PBAR/PBEAM with J, or a BOX, ROD, TUBE or BAR section")
-
-
-def _beam_section(prop, source: str) -> tuple[float, float, float, float, float, float, float, object]:
-    """(A, I1, I2, J, K1, K2, NSM, material) of PBAR/PBARL/PBEAM/PBEAML/PROD (PBEAM: mean of its ends)."""
+def _beam_section(prop, source: str) -> tuple[float, float, float, float, float, float, float, float, object]:
+    """(A, I1, I2, J, K1, K2, NSM, I12, material) of PBAR/PBARL/PBEAM/PBEAML/PROD (PBEAM, PBEAML: the mean
+    of their end stations' constants)."""
     where = f"{source}: {prop.type} {prop.pid}"
     if prop.type == "PBAR":
         values = (prop.A, prop.i1, prop.i2, prop.j, prop.k1, prop.k2, prop.nsm)
         i12 = prop.i12
     elif prop.type in ("PBARL", "PBEAML"):
         kind = str(prop.beam_type if prop.type == "PBEAML" else prop.Type).upper()
-        if kind in RECTANGLE_SECTIONS:
-            area, i1, i2, torsion = _rectangles_section(kind, _dims(prop))
-            values, i12 = (area, i1, i2, torsion, 0.0, 0.0, prop.Nsm()), 0.0
-        else:
-            try:
-                torsion = _section_torsion(prop, where) if kind in OWN_TORSION or prop.J() is None else prop.J()
-                values = (prop.Area(), prop.I11(), prop.I22(), torsion, 0.0, 0.0, prop.Nsm())
-                i12 = prop.I12()
-            except (NotImplementedError, ValueError, TypeError) as exc:
-                raise InputError(f"{where}: section {kind} is not supported (pyNastran: {exc})") from None
-        if values[3] is None or not np.isfinite(values[3]):
-            raise InputError(f"{where}: section {kind}: no torsion constant J")
+        stations = [prop.dim[0], prop.dim[-1]] if prop.type == "PBEAML" else [prop.dim]
+        try:
+            ends = np.array([astuple(section_constants(kind, dims)) for dims in stations])
+        except ValueError as exc:
+            raise InputError(f"{where}: {exc}") from None
+        area, i1, i2, i12, torsion, k1, k2 = ends.mean(axis=0)
+        values = (area, i1, i2, torsion, k1, k2, prop.Nsm())
     elif prop.type == "PBEAM":
         def mean(arr):
             return 0.5 * (arr[0] + arr[-1])
@@ -459,12 +384,13 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
         i12 = 0.0
     else:
         raise InputError(f"{where}: not a beam property")
-    if i12:
-        raise InputError(f"{where}: I12 = {i12!r}; unsymmetric sections (I12 != 0) are not supported")
     values = tuple(0.0 if v is None else float(v) for v in values)
+    i12 = float(i12 or 0.0)
     if values[0] < 0 or values[1] < 0 or values[2] < 0 or values[3] < 0:
         raise InputError(f"{where}: A, I1, I2, J = {values[:4]} must be >= 0")
-    return (*values, prop.mid_ref)
+    if i12 and values[1] * values[2] <= i12**2:
+        raise InputError(f"{where}: I1 I2 = {values[1] * values[2]!r} must exceed I12² = {i12**2!r}")
+    return (*values, i12, prop.mid_ref)
 
 
 def _offset_vector(points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
@@ -497,13 +423,13 @@ def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -
         where = f"{source}: {elem.type} {eid}"
         nodes = pidx(list(elem.node_ids), f"{elem.type} {eid}")
         if elem.type == "CONROD":
-            section = (elem.A, 0.0, 0.0, elem.j or 0.0, 0.0, 0.0, elem.nsm or 0.0, elem.mid_ref)
+            section = (elem.A, 0.0, 0.0, elem.j or 0.0, 0.0, 0.0, elem.nsm or 0.0, 0.0, elem.mid_ref)
             pid = 0
         else:
             prop = elem.pid_ref
             section = _beam_section(prop, source)
             pid = elem.pid
-        area, i1, i2, j, k1, k2, nsm, mat = section
+        area, i1, i2, j, k1, k2, nsm, i12, mat = section
         if mat.type != "MAT1":
             raise InputError(f"{where}: beam material {mat.mid} is a {mat.type}; beams take MAT1")
         is_rod = elem.type in ("CROD", "CONROD")
@@ -520,14 +446,14 @@ def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -
             if elem.type == "CBEAM" and (getattr(elem, "sa", 0) or getattr(elem, "sb", 0)):
                 raise InputError(f"{where}: warping scalar points SA/SB are not supported")
         rows.append((eid, nodes, mat.e, mat.g, area, i1, i2, j, k1, k2, (mat.rho or 0.0) * area + nsm, v, wa, wb,
-                     is_rod, pid, mat.rho or 0.0))
+                     is_rod, pid, mat.rho or 0.0, i12))
     n = len(rows)
 
     def col(k, dtype=float, shape=()):
         return np.array([r[k] for r in rows], dtype=dtype).reshape((n, *shape))
 
     return Beams(ids=col(0, np.int64), nodes=col(1, np.int64, (2,)), E=col(2), G=col(3), area=col(4), i1=col(5),
-                 i2=col(6), j=col(7), k1=col(8), k2=col(9), mass_per_length=col(10), density=col(16),
+                 i2=col(6), i12=col(17), j=col(7), k1=col(8), k2=col(9), mass_per_length=col(10), density=col(16),
                  v=col(11, float, (3,)),
                  offset_a=col(12, float, (3,)), offset_b=col(13, float, (3,)), is_rod=col(14, bool),
                  property_ids=col(15, np.int64))

@@ -4,7 +4,10 @@ torsion), vectorised over all elements, with rigid end offsets.
 Local axes: x from end A to end B (offsets included), y the part of the orientation vector v normal to
 x, z = x × y. Plane 1 (x-y, I1) bends with v, θz; plane 2 (x-z, I2) with w, θy. Shear parameter
 φ = 12 E I / (K A G L²) (Przemieniecki, Theory of Matrix Structural Analysis, §5.6); K = 0 means
-shear-rigid (φ = 0). Mass: lumped (half the mass and torsional inertia ρ(I1+I2)L at each end) or
+shear-rigid (φ = 0). A product of inertia I12 = ∫ y z dA ≠ 0 (Z or L sections) bends the beam in its
+principal axes, y and z turned about x by α = ½ atan(2 I12 / (I1 − I2)) (|α| <= 45°), with
+I1' = I1 cos²α + 2 I12 sin α cos α + I2 sin²α and I2' = I1 + I2 − I1'; as in Nastran's CBAR, K1 and K2
+are then ignored (shear-rigid). Mass: lumped (half the mass and torsional inertia ρ(I1+I2)L at each end) or
 coupled (consistent axial, torsional and Euler-Bernoulli transverse mass).
 """
 
@@ -45,6 +48,25 @@ def beam_frames(beams: Beams, xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([ex, ey, ez], axis=1), length
 
 
+def principal_axes(beams: Beams, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Frames turned to the principal axes of the sections with I12 ≠ 0, and I1, I2 about those axes."""
+    i1, i2, i12 = beams.i1, beams.i2, beams.i12
+    skewed = i12 != 0
+    if not np.any(skewed):
+        return frames, i1, i2
+    difference = i1 - i2
+    with np.errstate(divide="ignore"):
+        alpha = np.where(difference != 0, 0.5 * np.arctan(2 * i12 / np.where(difference != 0, difference, 1.0)),
+                         np.sign(i12) * np.pi / 4)
+    alpha = np.where(skewed, alpha, 0.0)
+    c, s = np.cos(alpha), np.sin(alpha)
+    principal_1 = i1 * c**2 + 2 * i12 * s * c + i2 * s**2
+    turned = frames.copy()
+    turned[:, 1] = c[:, None] * frames[:, 1] + s[:, None] * frames[:, 2]
+    turned[:, 2] = -s[:, None] * frames[:, 1] + c[:, None] * frames[:, 2]
+    return turned, principal_1, i1 + i2 - principal_1
+
+
 def _bending(ei: np.ndarray, length: np.ndarray, phi: np.ndarray, sign: float) -> np.ndarray:
     """Timoshenko bending stiffness (ne, 4, 4) for (transverse 1, rotation 1, transverse 2, rotation 2)."""
     L = length
@@ -75,6 +97,8 @@ def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np
     """Element stiffness and mass (ne, 12, 12) in basic, acting on the grid DOFs (offsets included)."""
     ne = len(beams.ids)
     frames, L = beam_frames(beams, xyz)
+    frames, i1, i2 = principal_axes(beams, frames)
+    shear_flexible = beams.i12 == 0  # Nastran ignores K1, K2 of a section with I12 ≠ 0
     k = np.zeros((ne, 12, 12))
     axial = beams.E * beams.area / L
     torsion = beams.G * beams.j / L
@@ -83,12 +107,14 @@ def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np
         k[:, i + 3, j + 3] = value * torsion
     bend = ~beams.is_rod
     with np.errstate(divide="ignore", invalid="ignore"):
-        phi1 = np.where(beams.k1 > 0, 12 * beams.E * beams.i1 / (beams.k1 * beams.area * beams.G * L**2), 0.0)
-        phi2 = np.where(beams.k2 > 0, 12 * beams.E * beams.i2 / (beams.k2 * beams.area * beams.G * L**2), 0.0)
+        phi1 = np.where((beams.k1 > 0) & shear_flexible, 12 * beams.E * i1 / (beams.k1 * beams.area * beams.G * L**2),
+                        0.0)
+        phi2 = np.where((beams.k2 > 0) & shear_flexible, 12 * beams.E * i2 / (beams.k2 * beams.area * beams.G * L**2),
+                        0.0)
     phi1 = np.nan_to_num(phi1)
     phi2 = np.nan_to_num(phi2)
-    plane1 = _bending(beams.E * beams.i1 * bend, L, phi1, 1.0)  # v, θz
-    plane2 = _bending(beams.E * beams.i2 * bend, L, phi2, -1.0)  # w, θy
+    plane1 = _bending(beams.E * i1 * bend, L, phi1, 1.0)  # v, θz
+    plane2 = _bending(beams.E * i2 * bend, L, phi2, -1.0)  # w, θy
     idx1 = np.array([1, 5, 7, 11])
     idx2 = np.array([2, 4, 8, 10])
     k[:, idx1[:, None], idx1[None, :]] += plane1

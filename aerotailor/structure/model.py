@@ -88,6 +88,7 @@ class Beams:
     area: np.ndarray
     i1: np.ndarray  # bending in plane 1 (x-y), about local z
     i2: np.ndarray  # bending in plane 2 (x-z), about local y
+    i12: np.ndarray  # product of inertia ∫ y z dA (0 for sections symmetric about y or z)
     j: np.ndarray
     k1: np.ndarray
     k2: np.ndarray

@@ -1,0 +1,204 @@
+"""Cross-section constants of Nastran's PBARL/PBEAML section library from the cards' dimensions.
+
+Axes as in Nastran's PBARL figures: y (plane 1) along the section's height, z across it; the constants are
+about the centroid: A, I1 = ∫ y² dA (bending in plane 1), I2 = ∫ z² dA, I12 = ∫ y z dA and the torsion
+constant J. A CBAR takes its axis through the grids whatever the section's shear centre, so these are all
+the element needs. pyNastran 1.4.1 computes I1, I2 for ROD, TUBE, BAR, BOX and L only (and no J), hence this
+library; checked against MYSTRAN 18's equivalent PBARs and the polygon integrals of the outlines in
+tests/test_beam_sections.py.
+
+- Open and solid sections made of rectangles (T, T1, T2, I, I1, H, CHAN, CHAN1, CROSS, Z, L): A, I1, I2,
+  I12 exact for the rectangles; J = Σ b t³/3 of the rectangles (thin-walled open section, Roark's Formulas
+  table 10.1 case 25; each junction counted once, in the rectangle listed first below).
+- BAR: Saint-Venant's rectangle for J (Roark table 10.1 case 4). BOX: Bredt-Batho on the wall centre lines,
+  J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments.
+- Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too) as
+  MYSTRAN 18's equivalent PBARs, whose formulas are identified from two cards of each type: BAR 5/6;
+  ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the radii's
+  ratio; I, I1, H, Z: the web's area over A in the web's plane and 5/6 of the flanges' in theirs; CHAN,
+  CHAN1: 1 − 2 t_f / h and 1 − t_w / w; BOX: 1 − 2 DIM3 / DIM2 and 1 − 2 DIM4 / DIM1. T, T1, T2, CROSS
+  and L, whose factors could not be identified, stay shear-rigid (K = 0).
+
+Not supported (an error names them): BOX1, CHAN2, HAT, HAT1, HEXA, DBOX, whose orientation or J could not
+be checked against a reference here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+Rectangle = tuple[float, float, float, float]  # centre y, centre z, extent along y, extent along z
+
+DIMENSIONS = {"ROD": 1, "TUBE": 2, "TUBE2": 2, "BAR": 2, "BOX": 4, "I": 6, "I1": 4, "T": 4, "T1": 4, "T2": 4,
+              "H": 4, "CHAN": 4, "CHAN1": 4, "CROSS": 4, "Z": 4, "L": 4}
+
+
+@dataclass(frozen=True)
+class SectionConstants:
+    """A, I1 = ∫y² dA, I2 = ∫z² dA, I12 = ∫yz dA about the centroid, the torsion constant J and the shear
+    factors K1, K2 (0: shear-rigid)."""
+
+    area: float
+    i1: float
+    i2: float
+    i12: float
+    torsion: float
+    k1: float = 0.0
+    k2: float = 0.0
+
+
+def _require(condition: bool, kind: str, text: str) -> None:
+    if not condition:
+        raise ValueError(f"section {kind}: {text}")
+
+
+def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
+    """The rectangles of an open or solid section, the junctions counted in the first listed.
+
+    T2: DIM1 flange width, DIM2 height, DIM3 flange thickness, DIM4 web thickness, the flange at the bottom;
+    T: the same with the flange at the top; T1: DIM1 flange height (along y), DIM2 web length (along z),
+    DIM3 flange thickness, DIM4 web thickness; I: DIM1 height, DIM2 and DIM3 bottom and top flange widths,
+    DIM4 web thickness, DIM5 and DIM6 bottom and top flange thicknesses; I1: DIM1 the two flanges'
+    overhangs together, DIM2 web thickness, DIM3 web height between the flanges, DIM4 height; H: DIM1 web
+    length between the two flanges, DIM2 the flanges' thickness together, DIM3 their height, DIM4 web
+    thickness; CHAN: DIM1 width, DIM2 height, DIM3 web thickness, DIM4 flange thickness; CHAN1: DIM1 flange
+    overhang, DIM2 web thickness, DIM3 web height between the flanges, DIM4 height; CROSS: DIM1 the two arms'
+    length together, DIM2 the upright's thickness, DIM3 its height, DIM4 the arms' thickness; Z: DIM1 flange
+    overhang, DIM2 web thickness, DIM3 web height between the flanges, DIM4 height, the top flange towards
+    −z (MYSTRAN 18's orientation, I12 < 0); L: DIM1 width (along z), DIM2 height (along y), DIM3 thickness of
+    the leg along z, DIM4 of the leg along y, both legs from the corner towards +y and +z (pyNastran's
+    orientation, I12 < 0).
+    """
+    if kind == "BAR":
+        return [(0.0, 0.0, d[1], d[0])]
+    if kind in ("T2", "T"):
+        width, height, flange, web = d
+        _require(flange < height and web <= width, kind, "DIM3 < DIM2 and DIM4 <= DIM1 are needed")
+        flange_at = 0.5 * flange if kind == "T2" else height - 0.5 * flange
+        web_at = flange + 0.5 * (height - flange) if kind == "T2" else 0.5 * (height - flange)
+        return [(flange_at, 0.0, flange, width), (web_at, 0.0, height - flange, web)]
+    if kind == "T1":
+        flange_height, web_length, flange, web = d
+        _require(web <= flange_height, kind, "DIM4 <= DIM1 is needed")
+        return [(0.0, 0.5 * flange, flange_height, flange), (0.0, flange + 0.5 * web_length, web, web_length)]
+    if kind == "I":
+        height, bottom, top, web, t_bottom, t_top = d
+        inner = height - t_bottom - t_top
+        _require(inner > 0 and web <= min(bottom, top), kind, "DIM5 + DIM6 < DIM1 and DIM4 <= DIM2, DIM3 are needed")
+        return [(0.5 * t_bottom, 0.0, t_bottom, bottom), (height - 0.5 * t_top, 0.0, t_top, top),
+                (t_bottom + 0.5 * inner, 0.0, inner, web)]
+    if kind == "I1":
+        overhangs, web, inner, height = d
+        _require(inner < height, kind, "DIM3 < DIM4 is needed")
+        flange = 0.5 * (height - inner)
+        at = 0.5 * (inner + flange)
+        return [(at, 0.0, flange, overhangs + web), (-at, 0.0, flange, overhangs + web), (0.0, 0.0, inner, web)]
+    if kind == "H":
+        gap, flanges, height, web = d
+        _require(web <= height, kind, "DIM4 <= DIM3 is needed")
+        side = 0.5 * (gap + 0.5 * flanges)
+        return [(0.0, -side, height, 0.5 * flanges), (0.0, side, height, 0.5 * flanges), (0.0, 0.0, web, gap)]
+    if kind == "CHAN":
+        width, height, web, flange = d
+        _require(2 * flange < height and web < width, kind, "2 DIM4 < DIM2 and DIM3 < DIM1 are needed")
+        at = 0.5 * (height - flange)
+        return [(at, 0.5 * width, flange, width), (-at, 0.5 * width, flange, width),
+                (0.0, 0.5 * web, height - 2 * flange, web)]
+    if kind == "CHAN1":
+        overhang, web, inner, height = d
+        _require(inner < height, kind, "DIM3 < DIM4 is needed")
+        flange = 0.5 * (height - inner)
+        at = 0.5 * (inner + flange)
+        width = overhang + web
+        return [(at, 0.5 * width, flange, width), (-at, 0.5 * width, flange, width), (0.0, 0.5 * web, inner, web)]
+    if kind == "CROSS":
+        arms, upright, height, arm = d
+        _require(arm <= height, kind, "DIM4 <= DIM3 is needed")
+        side = 0.5 * upright + 0.25 * arms
+        return [(0.0, 0.0, height, upright), (0.0, -side, arm, 0.5 * arms), (0.0, side, arm, 0.5 * arms)]
+    if kind == "Z":
+        overhang, web, inner, height = d
+        _require(inner < height, kind, "DIM3 < DIM4 is needed")
+        flange = 0.5 * (height - inner)
+        at = 0.5 * (inner + flange)
+        width = overhang + web
+        return [(at, -0.5 * overhang, flange, width), (-at, 0.5 * overhang, flange, width), (0.0, 0.0, inner, web)]
+    if kind == "L":
+        width, height, t_along_z, t_along_y = d
+        _require(t_along_z < height and t_along_y < width, kind, "DIM3 < DIM2 and DIM4 < DIM1 are needed")
+        return [(0.5 * height, 0.5 * t_along_y, height, t_along_y),
+                (0.5 * t_along_z, t_along_y + 0.5 * (width - t_along_y), t_along_z, width - t_along_y)]
+    raise ValueError(f"section {kind}: not a section of rectangles")
+
+
+def _of_rectangles(rectangles: list[Rectangle]) -> tuple[float, float, float, float, float]:
+    """A, I1, I2, I12 about the centroid and Σ b t³/3 of a union of disjoint rectangles."""
+    y, z, dy, dz = (np.array(column, dtype=float) for column in zip(*rectangles, strict=True))
+    area = dy * dz
+    total = float(area.sum())
+    y0, z0 = float(area @ y) / total, float(area @ z) / total
+    i1 = float(np.sum(dz * dy**3 / 12 + area * (y - y0) ** 2))
+    i2 = float(np.sum(dy * dz**3 / 12 + area * (z - z0) ** 2))
+    i12 = float(np.sum(area * (y - y0) * (z - z0)))
+    thin = float(np.sum(np.maximum(dy, dz) * np.minimum(dy, dz) ** 3 / 3))
+    return total, i1, i2, i12, thin
+
+
+def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
+    """A, I1, I2, I12 and J of a PBARL/PBEAML section ``kind`` with dimensions ``dims`` (DIM1, DIM2, ...).
+
+    Raises ValueError naming the section, the dimension and what is allowed."""
+    kind = kind.upper()
+    if kind not in DIMENSIONS:
+        raise ValueError(f"section {kind} is not supported (supported: {', '.join(sorted(DIMENSIONS))})")
+    d = np.asarray(dims, dtype=float).ravel()
+    if len(d) < DIMENSIONS[kind]:
+        raise ValueError(f"section {kind} takes {DIMENSIONS[kind]} dimensions, {len(d)} given")
+    d = d[:DIMENSIONS[kind]]
+    bad = np.where(~np.isfinite(d) | (d <= 0))[0]
+    if len(bad):
+        raise ValueError(f"section {kind}: DIM{bad[0] + 1} = {d[bad[0]]!r} must be > 0")
+    if kind in ("ROD", "TUBE", "TUBE2"):
+        outer = d[0]
+        inner = 0.0 if kind == "ROD" else d[1] if kind == "TUBE" else d[0] - d[1]
+        _require(0 <= inner < outer, kind, "the inner radius (TUBE: DIM2; TUBE2: DIM1 − DIM2) must be in [0, DIM1)")
+        polar = np.pi * (outer**4 - inner**4) / 2
+        m2 = (inner / outer) ** 2
+        shear = 6 * (1 + m2) ** 2 / (7 * (1 + m2) ** 2 + 20 * m2)
+        return SectionConstants(np.pi * (outer**2 - inner**2), polar / 2, polar / 2, 0.0, polar, shear, shear)
+    if kind == "BOX":
+        width, height, t_width, t_height = d
+        _require(2 * t_height < width and 2 * t_width < height, kind, "2 DIM4 < DIM1 and 2 DIM3 < DIM2 are needed")
+        inner_w, inner_h = width - 2 * t_height, height - 2 * t_width
+        enclosed = (width - t_height) * (height - t_width)
+        path = 2.0 * (width - t_height) / t_width + 2.0 * (height - t_width) / t_height
+        return SectionConstants(width * height - inner_w * inner_h, (width * height**3 - inner_w * inner_h**3) / 12,
+                                (height * width**3 - inner_h * inner_w**3) / 12, 0.0, 4.0 * enclosed**2 / path,
+                                1 - 2 * t_width / height, 1 - 2 * t_height / width)
+    rectangles = _rectangles(kind, d)
+    area, i1, i2, i12, thin = _of_rectangles(rectangles)
+    if kind == "BAR":
+        a, b = max(d), min(d)
+        thin = a * b**3 * (1.0 / 3.0 - 0.21 * b / a * (1.0 - b**4 / (12.0 * a**4)))
+    return SectionConstants(area, i1, i2, i12, float(thin), *_shear_factors(kind, d, rectangles, area))
+
+
+def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: float) -> tuple[float, float]:
+    """K1, K2 as MYSTRAN 18 computes them (see the module's docstring); (0, 0) where not identified."""
+    pieces = [dy * dz for _, _, dy, dz in rectangles]
+    if kind == "BAR":
+        return 5 / 6, 5 / 6
+    if kind in ("I", "I1", "Z"):  # the web last, upright (plane 1); the flanges across (plane 2)
+        return pieces[-1] / area, 5 / 6 * sum(pieces[:-1]) / area
+    if kind == "H":  # the flanges upright (plane 1), the web across (plane 2)
+        return 5 / 6 * sum(pieces[:-1]) / area, pieces[-1] / area
+    if kind == "CHAN":
+        width, height, web, flange = d
+        return 1 - 2 * flange / height, 1 - web / width
+    if kind == "CHAN1":
+        overhang, web, inner, height = d
+        return inner / height, 1 - web / (overhang + web)
+    return 0.0, 0.0
