@@ -38,7 +38,7 @@ J_APART = {
     "CHAN1": "Σ b t³/3 (MYSTRAN's is below the flanges' own b t³/3 alone)",
 }
 I2_APART = {"CHAN1": "MYSTRAN's I2 exceeds A (z extent / 2)², impossible for its own section; A and I1 agree"}
-K_UNKNOWN = ("T", "T1", "T2", "CROSS")  # MYSTRAN's shear factors not identified: ours shear-rigid (K = 0)
+K_UNKNOWN = ("T", "T1", "T2")  # MYSTRAN's shear factors not identified: ours shear-rigid (K = 0)
 
 
 def _rectangle(y0, y1, z0, z1):

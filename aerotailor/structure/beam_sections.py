@@ -16,8 +16,9 @@ tests/test_beam_sections.py.
   MYSTRAN 18's equivalent PBARs, whose formulas are identified from two cards of each type: BAR 5/6;
   ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the radii's
   ratio; I, I1, H, Z: the web's area over A in the web's plane and 5/6 of the flanges' in theirs; CHAN,
-  CHAN1: 1 − 2 t_f / h and 1 − t_w / w; BOX: 1 − 2 DIM3 / DIM2 and 1 − 2 DIM4 / DIM1. T, T1, T2, CROSS
-  and L, whose factors could not be identified, stay shear-rigid (K = 0).
+  CHAN1: 1 − 2 t_f / h and 1 − t_w / w; BOX: 1 − 2 DIM3 / DIM2 and 1 − 2 DIM4 / DIM1; CROSS: 5/6 of the
+  upright's area (DIM2 DIM3) and of the full cross bar's ((DIM1 + DIM2) DIM4) over A. T, T1, T2 and L,
+  whose factors could not be identified, stay shear-rigid (K = 0).
 
 Not supported (an error names them): BOX1, CHAN2, HAT, HAT1, HEXA, DBOX, whose orientation or J could not
 be checked against a reference here.
@@ -201,4 +202,7 @@ def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: 
     if kind == "CHAN1":
         overhang, web, inner, height = d
         return inner / height, 1 - web / (overhang + web)
+    if kind == "CROSS":
+        arms, upright, height, arm = d
+        return 5 / 6 * upright * height / area, 5 / 6 * (arms + upright) * arm / area
     return 0.0, 0.0
