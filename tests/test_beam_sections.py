@@ -38,7 +38,8 @@ J_APART = {
     "CHAN1": "Σ b t³/3 (MYSTRAN's is below the flanges' own b t³/3 alone)",
 }
 I2_APART = {"CHAN1": "MYSTRAN's I2 exceeds A (z extent / 2)², impossible for its own section; A and I1 agree"}
-K_UNKNOWN = ("T", "T1", "T2")  # MYSTRAN's shear factors not identified: ours shear-rigid (K = 0)
+# MYSTRAN's shear factors that are not ours (see aerotailor.structure.beam_sections), by plane (1, 2)
+K_APART = {"T": (1,), "T2": (1,), "T1": (2,), "CHAN": (1, 2), "CHAN1": (1, 2), "BOX": (1, 2)}
 
 
 def _rectangle(y0, y1, z0, z1):
@@ -117,8 +118,8 @@ def test_sections_as_mystran(kind) -> None:
     """A, I1, I2, I12, J and the shear factors K1, K2 of each supported PBARL section equal MYSTRAN 18's
     equivalent PBAR of the same card to its five printed digits; where its J or I2 is not ours (J_APART,
     I2_APART) the reason is named and the value is checked against the closed form instead
-    (test_sections_as_polygons, test_fe_cards); where its K1, K2 could not be identified (K_UNKNOWN) ours are
-    0, shear-rigid."""
+    (test_sections_as_polygons, test_fe_cards); its shear factors that are not ours (K_APART) are checked in
+    test_shear_factors_of_walls."""
     dims, (area, i1, i2, i12, torsion, k1, k2) = MYSTRAN[kind]
     ours = section_constants(kind, dims)
     assert ours.area == pytest.approx(area, rel=5e-5)
@@ -128,8 +129,25 @@ def test_sections_as_mystran(kind) -> None:
     assert ours.i12 == pytest.approx(i12, rel=5e-5, abs=1e-12 * max(i1, i2))
     if kind not in J_APART:
         assert ours.torsion == pytest.approx(torsion, rel=5e-5)
-    expected_k = (0.0, 0.0) if kind in K_UNKNOWN else (k1, k2)
-    np.testing.assert_allclose([ours.k1, ours.k2], expected_k, rtol=5e-5)
+    for plane, (mine, theirs) in enumerate(((ours.k1, k1), (ours.k2, k2)), start=1):
+        if plane not in K_APART.get(kind, ()):
+            assert mine == pytest.approx(theirs, rel=5e-5), plane
+
+
+def test_shear_factors_of_walls() -> None:
+    """The wall rule where it is not MYSTRAN's: a thin square box (1 m, walls 1 mm) K = 0.5 both ways, its
+    two webs over the four walls (Cowper's thin square tube: 0.42 at ν = 0; MYSTRAN's (h − 2t)/h: 0.998);
+    a channel as an I (the web whole, the flanges at 5/6); a T's stem at 5/6 over the full height, between
+    MYSTRAN's 0.3481 and the Jourawski energy value 0.388 for MYSTRAN's T card."""
+    box = section_constants("BOX", [1.0, 1.0, 0.001, 0.001])
+    assert box.k1 == pytest.approx(0.5, rel=2e-3) and box.k2 == pytest.approx(0.5, rel=2e-3)
+    width, height, web, flange = MYSTRAN["CHAN"][0]
+    channel = section_constants("CHAN", MYSTRAN["CHAN"][0])
+    assert channel.k1 == pytest.approx(web * (height - 2 * flange) / channel.area, rel=1e-12)
+    assert channel.k2 == pytest.approx(5 / 6 * 2 * width * flange / channel.area, rel=1e-12)
+    tee = section_constants("T", MYSTRAN["T"][0])
+    assert tee.k1 == pytest.approx(5 / 6 * 0.01 * 0.3 / 0.0068, rel=1e-12)
+    assert 0.3481 < tee.k1 < 0.388
 
 
 @pytest.mark.parametrize("kind", ["BAR", "T2", "T", "T1", "I", "I1", "H", "CHAN", "CHAN1", "CROSS", "Z", "L"])

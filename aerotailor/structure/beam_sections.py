@@ -12,13 +12,16 @@ tests/test_beam_sections.py.
   table 10.1 case 25; each junction counted once, in the rectangle listed first below).
 - BAR: Saint-Venant's rectangle for J (Roark table 10.1 case 4). BOX: Bredt-Batho on the wall centre lines,
   J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments.
-- Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too) as
-  MYSTRAN 18's equivalent PBARs, whose formulas are identified from two cards of each type: BAR 5/6;
-  ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the radii's
-  ratio; I, I1, H, Z: the web's area over A in the web's plane and 5/6 of the flanges' in theirs; CHAN,
-  CHAN1: 1 − 2 t_f / h and 1 − t_w / w; BOX: 1 − 2 DIM3 / DIM2 and 1 − 2 DIM4 / DIM1; CROSS: 5/6 of the
-  upright's area (DIM2 DIM3) and of the full cross bar's ((DIM1 + DIM2) DIM4) over A. T, T1, T2 and L,
-  whose factors could not be identified, stay shear-rigid (K = 0).
+- Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too): BAR
+  5/6; ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the
+  radii's ratio (J. Appl. Mech. 33, 1966); walled sections by one rule, the area of the walls along the
+  shear over A, a web between two flanges (I, I1, H, Z, CHAN, CHAN1, BOX) counted whole and a free-ended
+  wall (flanges, a T's stem, a CROSS's arms, an L's legs, each over its full length) at 5/6. This is MYSTRAN
+  18's equivalent PBAR for I, I1, H, Z, CROSS, BAR, ROD, TUBE and TUBE2 (to its five digits) and for the
+  flanges of T, T1, T2; a T's stem lies between MYSTRAN's value and the energy (Jourawski) one, 4-6 %
+  above MYSTRAN's on deep T's, 48 % on a stubby T2 (stem 0.4 of the flange's width). For CHAN, CHAN1 and
+  BOX MYSTRAN takes the web's share of the height instead ((h − 2 t_f)/h), which tends to 1 for thin
+  walls: 0.998 for a square box with walls a thousandth of its width, 0.5 here, 0.42 by Cowper.
 
 Not supported (an error names them): BOX1, CHAN2, HAT, HAT1, HEXA, DBOX, whose orientation or J could not
 be checked against a reference here.
@@ -176,9 +179,10 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
         inner_w, inner_h = width - 2 * t_height, height - 2 * t_width
         enclosed = (width - t_height) * (height - t_width)
         path = 2.0 * (width - t_height) / t_width + 2.0 * (height - t_width) / t_height
-        return SectionConstants(width * height - inner_w * inner_h, (width * height**3 - inner_w * inner_h**3) / 12,
+        box_area = width * height - inner_w * inner_h
+        return SectionConstants(box_area, (width * height**3 - inner_w * inner_h**3) / 12,
                                 (height * width**3 - inner_h * inner_w**3) / 12, 0.0, 4.0 * enclosed**2 / path,
-                                1 - 2 * t_width / height, 1 - 2 * t_height / width)
+                                2 * t_height * inner_h / box_area, 2 * t_width * inner_w / box_area)
     rectangles = _rectangles(kind, d)
     area, i1, i2, i12, thin = _of_rectangles(rectangles)
     if kind == "BAR":
@@ -188,21 +192,25 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
 
 
 def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: float) -> tuple[float, float]:
-    """K1, K2 as MYSTRAN 18 computes them (see the module's docstring); (0, 0) where not identified."""
+    """K1, K2 by the module's wall rule: webs between flanges whole, free-ended walls at 5/6."""
     pieces = [dy * dz for _, _, dy, dz in rectangles]
+    free = 5 / 6
     if kind == "BAR":
-        return 5 / 6, 5 / 6
-    if kind in ("I", "I1", "Z"):  # the web last, upright (plane 1); the flanges across (plane 2)
-        return pieces[-1] / area, 5 / 6 * sum(pieces[:-1]) / area
-    if kind == "H":  # the flanges upright (plane 1), the web across (plane 2)
-        return 5 / 6 * sum(pieces[:-1]) / area, pieces[-1] / area
-    if kind == "CHAN":
-        width, height, web, flange = d
-        return 1 - 2 * flange / height, 1 - web / width
-    if kind == "CHAN1":
-        overhang, web, inner, height = d
-        return inner / height, 1 - web / (overhang + web)
+        return free, free
+    if kind in ("I", "I1", "Z", "CHAN", "CHAN1"):  # the web upright (plane 1, last listed), the flanges across
+        return pieces[-1] / area, free * sum(pieces[:-1]) / area
+    if kind == "H":  # the flanges upright (plane 1), the web across (plane 2, last listed)
+        return free * sum(pieces[:-1]) / area, pieces[-1] / area
+    if kind in ("T", "T2"):
+        width, height, flange, web = d
+        return free * web * height / area, free * width * flange / area
+    if kind == "T1":
+        flange_height, web_length, flange, web = d
+        return free * flange_height * flange / area, free * web_length * web / area
     if kind == "CROSS":
         arms, upright, height, arm = d
-        return 5 / 6 * upright * height / area, 5 / 6 * (arms + upright) * arm / area
-    return 0.0, 0.0
+        return free * upright * height / area, free * (arms + upright) * arm / area
+    if kind == "L":
+        width, height, t_along_z, t_along_y = d
+        return free * height * t_along_y / area, free * width * t_along_z / area
+    raise ValueError(f"section {kind}: no shear factors")
