@@ -94,6 +94,15 @@ def _outline(kind: str, d: list[float]) -> list[tuple[float, float]]:
     if kind == "L":
         w, h, t_z, t_y = d
         return [(0, 0), (0, w), (t_z, w), (t_z, t_y), (h, t_y), (h, 0)]
+    if kind == "HAT":
+        h, t, crown, brim = d
+        o, i, e = crown / 2, crown / 2 - t, crown / 2 + brim
+        return [(0, -e), (0, -i), (h - t, -i), (h - t, i), (0, i), (0, e), (t, e), (t, o), (h, o), (h, -o), (t, -o),
+                (t, -e)]
+    if kind == "HEXA":
+        corner, width, height = d
+        return [(-height / 2, -width / 2 + corner), (-height / 2, width / 2 - corner), (0, width / 2),
+                (height / 2, width / 2 - corner), (height / 2, -width / 2 + corner), (0, -width / 2)]
     raise KeyError(kind)
 
 
@@ -150,12 +159,16 @@ def test_shear_factors_of_walls() -> None:
     assert 0.3481 < tee.k1 < 0.388
 
 
-@pytest.mark.parametrize("kind", ["BAR", "T2", "T", "T1", "I", "I1", "H", "CHAN", "CHAN1", "CROSS", "Z", "L"])
+OTHER_DIMENSIONS = {"L": [0.1, 0.2, 0.01, 0.02], "HAT": [0.1, 0.02, 0.15, 0.03], "HEXA": [0.05, 0.3, 0.2]}
+
+
+@pytest.mark.parametrize("kind", ["BAR", "T2", "T", "T1", "I", "I1", "H", "CHAN", "CHAN1", "CROSS", "Z", "L", "HAT",
+                                  "HEXA"])
 def test_sections_as_polygons(kind) -> None:
     """A, I1, I2 and I12 of the sections built of rectangles equal the polygon integrals (Green's theorem)
     of their outlines, traced independently from the dimensions' definitions; L (which MYSTRAN 18 lacks):
     also pyNastran 1.4.1's A and I12 (its I1, I2 are thin-walled approximations, +4.8 and -12 % here)."""
-    dims = MYSTRAN[kind][0] if kind in MYSTRAN else [0.1, 0.2, 0.01, 0.02]
+    dims = MYSTRAN[kind][0] if kind in MYSTRAN else OTHER_DIMENSIONS[kind]
     ours = section_constants(kind, dims)
     expected = _polygon_constants(_outline(kind, dims))
     np.testing.assert_allclose([ours.area, ours.i1, ours.i2], expected[:3], rtol=1e-12)
@@ -165,13 +178,34 @@ def test_sections_as_polygons(kind) -> None:
         assert ours.i12 == pytest.approx(-3.16667e-06, rel=1e-5)
 
 
+def test_hat_and_hexagon() -> None:
+    """HAT and HEXA, which MYSTRAN 18 has with other moments of inertia (its HAT I1 carries a stray factor of
+    the wall thickness, its HEXA I2 puts the triangles' centroids a corner depth from the middle): their
+    areas as MYSTRAN's (0.0074, 0.05) and pyNastran's dimension formulas; I1, I2 in the polygon test above;
+    MYSTRAN's HAT J is Pilkey's 1.15 times the Σ b t³/3 taken here (as MSC's 1.0 for I, H and CROSS); a regular
+    hexagon's J, Saint-Venant's approximation, 3.0 % above its 1.035 a⁴ (Roark's Formulas, table 10.1; a
+    finite-difference Prandtl stress function gives 1.031-1.034 a⁴)."""
+    height, t, crown, brim = OTHER_DIMENSIONS["HAT"]
+    hat = section_constants("HAT", OTHER_DIMENSIONS["HAT"])
+    assert hat.area == pytest.approx(t * crown + 2 * (height - t) * t + 2 * t * brim, rel=1e-12)
+    assert hat.area == pytest.approx(0.0074, rel=1e-12)
+    assert 1.15 * hat.torsion == pytest.approx(1.1347e-06, rel=5e-5)
+    corner, width, depth = OTHER_DIMENSIONS["HEXA"]
+    hexagon = section_constants("HEXA", OTHER_DIMENSIONS["HEXA"])
+    assert hexagon.area == pytest.approx((width - 2 * corner) * depth + depth * corner, rel=1e-12)
+    assert hexagon.area == pytest.approx(0.05, rel=1e-12) and hexagon.i1 == pytest.approx(1.5e-4, rel=1e-12)
+    side = 1.0
+    regular = section_constants("HEXA", [side / 2, 2 * side, np.sqrt(3) * side])
+    assert regular.torsion / (1.035 * side**4) == pytest.approx(1.030, abs=1e-3)
+
+
 @pytest.mark.parametrize(("card", "message"), [
     ("PBARL   7       1               BOX\n        0.1     0.05    0.03    0.06",
      "PBARL 7: section BOX: 2 DIM4 < DIM1 and 2 DIM3 < DIM2 are needed"),
     ("PBARL   7       1               Z\n        0.1     0.02    0.3     0.2",
      "PBARL 7: section Z: DIM3 < DIM4 is needed"),
-    ("PBARL   7       1               HAT\n        0.1     0.02    0.15    0.03",
-     "PBARL 7: section HAT is not supported (supported: BAR, BOX"),
+    ("PBARL   7       1               CHAN2\n        0.01    0.02    0.1     0.3",
+     "PBARL 7: section CHAN2 is not supported (supported: BAR, BOX"),
     ("PBAR    7       1       1.      1.      1.      1.\n        0.\n" + " " * 24 + "1.",
      "PBAR 7: I1 I2 = 1.0 must exceed I12² = 1.0"),
 ])

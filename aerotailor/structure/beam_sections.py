@@ -7,24 +7,27 @@ the element needs. pyNastran 1.4.1 computes I1, I2 for ROD, TUBE, BAR, BOX and L
 library; checked against MYSTRAN 18's equivalent PBARs and the polygon integrals of the outlines in
 tests/test_beam_sections.py.
 
-- Open and solid sections made of rectangles (T, T1, T2, I, I1, H, CHAN, CHAN1, CROSS, Z, L): A, I1, I2,
-  I12 exact for the rectangles; J = Σ b t³/3 of the rectangles (thin-walled open section, Roark's Formulas
+- Open and solid sections made of rectangles (T, T1, T2, I, I1, H, CHAN, CHAN1, CROSS, Z, L, HAT): A, I1,
+  I2, I12 exact for the rectangles; J = Σ b t³/3 of the rectangles (thin-walled open section, Roark's Formulas
   table 10.1 case 25; each junction counted once, in the rectangle listed first below).
 - BAR: Saint-Venant's rectangle for J (Roark table 10.1 case 4). BOX: Bredt-Batho on the wall centre lines,
-  J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments.
+  J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments. HEXA (a rectangle DIM2 − 2 DIM1 wide with a
+  triangle DIM1 deep on either side, DIM3 high): A, I1, I2 exact, J by Saint-Venant's approximation for
+  compact sections A⁴ / (4π² (I1 + I2)) (+3.0 % on a regular hexagon, J = 1.035 a⁴ for side a by Roark).
 - Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too): BAR
   5/6; ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the
   radii's ratio (J. Appl. Mech. 33, 1966); walled sections by one rule, the area of the walls along the
-  shear over A, a web between two flanges (I, I1, H, Z, CHAN, CHAN1, BOX) counted whole and a free-ended
-  wall (flanges, a T's stem, a CROSS's arms, an L's legs, each over its full length) at 5/6. This is MYSTRAN
+  shear over A, a web between two flanges (I, I1, H, Z, CHAN, CHAN1, BOX; a HAT's webs and crown) counted
+  whole and a free-ended wall (flanges, a T's stem, a CROSS's arms, an L's legs, a HAT's brims, each over
+  its full length) at 5/6; HEXA 5/6. This is MYSTRAN
   18's equivalent PBAR for I, I1, H, Z, CROSS, BAR, ROD, TUBE and TUBE2 (to its five digits) and for the
   flanges of T, T1, T2; a T's stem lies between MYSTRAN's value and the energy (Jourawski) one, 4-6 %
   above MYSTRAN's on deep T's, 48 % on a stubby T2 (stem 0.4 of the flange's width). For CHAN, CHAN1 and
   BOX MYSTRAN takes the web's share of the height instead ((h − 2 t_f)/h), which tends to 1 for thin
   walls: 0.998 for a square box with walls a thousandth of its width, 0.5 here, 0.42 by Cowper.
 
-Not supported (an error names them): BOX1, CHAN2, HAT, HAT1, HEXA, DBOX, whose orientation or J could not
-be checked against a reference here.
+Not supported (an error names them): BOX1, CHAN2, HAT1, DBOX, whose orientation could not be checked
+against a reference here (MYSTRAN 18 and the dimensions' definitions pyNastran quotes disagree on CHAN2's).
 """
 
 from __future__ import annotations
@@ -37,7 +40,7 @@ import numpy as np
 Rectangle = tuple[float, float, float, float]  # centre y, centre z, extent along y, extent along z
 
 DIMENSIONS = {"ROD": 1, "TUBE": 2, "TUBE2": 2, "BAR": 2, "BOX": 4, "I": 6, "I1": 4, "T": 4, "T1": 4, "T2": 4,
-              "H": 4, "CHAN": 4, "CHAN1": 4, "CROSS": 4, "Z": 4, "L": 4}
+              "H": 4, "CHAN": 4, "CHAN1": 4, "CROSS": 4, "Z": 4, "L": 4, "HAT": 4, "HEXA": 3}
 
 
 @dataclass(frozen=True)
@@ -74,7 +77,8 @@ def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
     overhang, DIM2 web thickness, DIM3 web height between the flanges, DIM4 height, the top flange towards
     −z (MYSTRAN 18's orientation, I12 < 0); L: DIM1 width (along z), DIM2 height (along y), DIM3 thickness of
     the leg along z, DIM4 of the leg along y, both legs from the corner towards +y and +z (pyNastran's
-    orientation, I12 < 0).
+    orientation, I12 < 0); HAT: DIM1 height, DIM2 wall thickness, DIM3 the crown's width over the webs,
+    DIM4 each brim's width beyond them, the crown at the top (as MYSTRAN 18 and pyNastran's area formula).
     """
     if kind == "BAR":
         return [(0.0, 0.0, d[1], d[0])]
@@ -135,6 +139,12 @@ def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
         _require(t_along_z < height and t_along_y < width, kind, "DIM3 < DIM2 and DIM4 < DIM1 are needed")
         return [(0.5 * height, 0.5 * t_along_y, height, t_along_y),
                 (0.5 * t_along_z, t_along_y + 0.5 * (width - t_along_y), t_along_z, width - t_along_y)]
+    if kind == "HAT":
+        height, t, crown, brim = d
+        _require(t < height and 2 * t < crown, kind, "DIM2 < DIM1 and 2 DIM2 < DIM3 are needed")
+        web_at, brim_at, inside = 0.5 * (crown - t), 0.5 * (crown + brim), crown - 2 * t
+        return [(0.5 * height, -web_at, height, t), (0.5 * height, web_at, height, t),
+                (height - 0.5 * t, 0.0, t, inside), (0.5 * t, -brim_at, t, brim), (0.5 * t, brim_at, t, brim)]
     raise ValueError(f"section {kind}: not a section of rectangles")
 
 
@@ -183,6 +193,15 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
         return SectionConstants(box_area, (width * height**3 - inner_w * inner_h**3) / 12,
                                 (height * width**3 - inner_h * inner_w**3) / 12, 0.0, 4.0 * enclosed**2 / path,
                                 2 * t_height * inner_h / box_area, 2 * t_width * inner_w / box_area)
+    if kind == "HEXA":
+        corner, width, height = d
+        _require(2 * corner < width, kind, "2 DIM1 < DIM2 is needed")
+        middle = width - 2 * corner
+        area = (middle + corner) * height
+        i1 = middle * height**3 / 12 + corner * height**3 / 24
+        i2 = height * middle**3 / 12 + 2 * (height * corner**3 / 36
+                                            + 0.5 * height * corner * (0.5 * middle + corner / 3) ** 2)
+        return SectionConstants(area, i1, i2, 0.0, area**4 / (4 * np.pi**2 * (i1 + i2)), 5 / 6, 5 / 6)
     rectangles = _rectangles(kind, d)
     area, i1, i2, i12, thin = _of_rectangles(rectangles)
     if kind == "BAR":
@@ -213,4 +232,6 @@ def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: 
     if kind == "L":
         width, height, t_along_z, t_along_y = d
         return free * height * t_along_y / area, free * width * t_along_z / area
+    if kind == "HAT":  # the webs upright whole; across, the crown between them whole and the brims at 5/6
+        return (pieces[0] + pieces[1]) / area, (pieces[2] + free * (pieces[3] + pieces[4])) / area
     raise ValueError(f"section {kind}: no shear factors")
