@@ -39,7 +39,7 @@ J_APART = {
 }
 I2_APART = {"CHAN1": "MYSTRAN's I2 exceeds A (z extent / 2)², impossible for its own section; A and I1 agree"}
 # MYSTRAN's shear factors that are not ours (see aerotailor.structure.beam_sections), by plane (1, 2)
-K_APART = {"T": (1,), "T2": (1,), "T1": (2,), "CHAN": (1, 2), "CHAN1": (1, 2), "BOX": (1, 2)}
+K_APART = {"CHAN": (1, 2), "CHAN1": (1, 2), "BOX": (1, 2)}
 
 
 def _rectangle(y0, y1, z0, z1):
@@ -146,17 +146,13 @@ def test_sections_as_mystran(kind) -> None:
 def test_shear_factors_of_walls() -> None:
     """The wall rule where it is not MYSTRAN's: a thin square box (1 m, walls 1 mm) K = 0.5 both ways, its
     two webs over the four walls (Cowper's thin square tube: 0.42 at ν = 0; MYSTRAN's (h − 2t)/h: 0.998);
-    a channel as an I (the web whole, the flanges at 5/6); a T's stem at 5/6 over the full height, between
-    MYSTRAN's 0.3481 and the Jourawski energy value 0.388 for MYSTRAN's T card."""
+    a channel as an I (the web whole, the flanges at 5/6)."""
     box = section_constants("BOX", [1.0, 1.0, 0.001, 0.001])
     assert box.k1 == pytest.approx(0.5, rel=2e-3) and box.k2 == pytest.approx(0.5, rel=2e-3)
     width, height, web, flange = MYSTRAN["CHAN"][0]
     channel = section_constants("CHAN", MYSTRAN["CHAN"][0])
     assert channel.k1 == pytest.approx(web * (height - 2 * flange) / channel.area, rel=1e-12)
     assert channel.k2 == pytest.approx(5 / 6 * 2 * width * flange / channel.area, rel=1e-12)
-    tee = section_constants("T", MYSTRAN["T"][0])
-    assert tee.k1 == pytest.approx(5 / 6 * 0.01 * 0.3 / 0.0068, rel=1e-12)
-    assert 0.3481 < tee.k1 < 0.388
 
 
 OTHER_DIMENSIONS = {"L": [0.1, 0.2, 0.01, 0.02], "HAT": [0.1, 0.02, 0.15, 0.03], "HEXA": [0.05, 0.3, 0.2]}

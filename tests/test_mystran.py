@@ -47,7 +47,8 @@ def test_written_composite_deck_against_mystran(tmp_path) -> None:
     np.testing.assert_allclose(ours, reference, rtol=0.005)
 
 
-LIBRARY_SECTIONS = {"BAR": [0.02, 0.05], "CROSS": [0.04, 0.004, 0.05, 0.005],
+LIBRARY_SECTIONS = {"BAR": [0.02, 0.05], "CROSS": [0.04, 0.004, 0.05, 0.005], "T": [0.04, 0.05, 0.004, 0.003],
+                    "T1": [0.05, 0.03, 0.004, 0.003], "T2": [0.04, 0.05, 0.004, 0.003],
                     "H": [0.03, 0.008, 0.05, 0.004], "I": [0.05, 0.03, 0.04, 0.003, 0.004, 0.005],
                     "I1": [0.03, 0.003, 0.04, 0.05], "TUBE2": [0.02, 0.002]}
 
@@ -87,7 +88,7 @@ def test_library_sections_against_mystran(tmp_path, kind) -> None:
     """A stubby PBARL cantilever (0.3 m, 6-7.5 section depths; shear deformation lowers the fourth frequency
     by up to a third against shear-rigid bending) gives MYSTRAN 18's four lowest frequencies to its
     seven printed digits: the same section constants and shear factors (aerotailor.structure.beam_sections).
-    Not here: T, T1, T2, CHAN, CHAN1 and BOX, whose shear factors are not MYSTRAN's (see
+    Not here: CHAN, CHAN1 and BOX, whose shear factors are not MYSTRAN's (see
     aerotailor.structure.beam_sections; CHAN1's MYSTRAN I2 is also inconsistent with its own section)."""
     deck = _cantilever_deck(tmp_path, kind.lower(), (kind, LIBRARY_SECTIONS[kind]), 0.3)
     reference = run_mystran(deck, tmp_path / "mystran")

@@ -14,17 +14,16 @@ tests/test_beam_sections.py.
   J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments. HEXA (a rectangle DIM2 − 2 DIM1 wide with a
   triangle DIM1 deep on either side, DIM3 high): A, I1, I2 exact, J by Saint-Venant's approximation for
   compact sections A⁴ / (4π² (I1 + I2)) (+3.0 % on a regular hexagon, J = 1.035 a⁴ for side a by Roark).
-- Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too): BAR
-  5/6; ROD, TUBE, TUBE2 Cowper's hollow circle with ν = 0, 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the
-  radii's ratio (J. Appl. Mech. 33, 1966); walled sections by one rule, the area of the walls along the
-  shear over A, a web between two flanges (I, I1, H, Z, CHAN, CHAN1, BOX; a HAT's webs and crown) counted
-  whole and a free-ended wall (flanges, a T's stem, a CROSS's arms, an L's legs, a HAT's brims, each over
-  its full length) at 5/6; HEXA 5/6. This is MYSTRAN
-  18's equivalent PBAR for I, I1, H, Z, CROSS, BAR, ROD, TUBE and TUBE2 (to its five digits) and for the
-  flanges of T, T1, T2; a T's stem lies between MYSTRAN's value and the energy (Jourawski) one, 4-6 %
-  above MYSTRAN's on deep T's, 48 % on a stubby T2 (stem 0.4 of the flange's width). For CHAN, CHAN1 and
-  BOX MYSTRAN takes the web's share of the height instead ((h − 2 t_f)/h), which tends to 1 for thin
-  walls: 0.998 for a square box with walls a thousandth of its width, 0.5 here, 0.42 by Cowper.
+- Shear factors K1, K2 (shear stiffness K A G in planes 1 and 2; Nastran's PBARL computes them too), after
+  Cowper (J. Appl. Mech. 33, 1966) with ν = 0 where he gives the section: BAR 5/6; ROD, TUBE, TUBE2 his
+  hollow circle 6 (1 + m²)² / (7 (1 + m²)² + 20 m²), m the radii's ratio; a T's stem (T, T1, T2) his T
+  section 10 (1 + 4m)² / (12 + 96m + 276m² + 192m³ + 30 n² m (1 + m)), m = b t_f / (h t_w), n = b / h, h the
+  stem to the flange's mid-plane. Other walls by one rule, their area along the shear over A: a web between
+  two flanges (I, I1, H, Z, CHAN, CHAN1, BOX; a HAT's webs and crown) whole, a free-ended wall (flanges, a
+  CROSS's arms, an L's legs, a HAT's brims, each over its full length) at 5/6; HEXA 5/6. All this is MYSTRAN
+  18's equivalent PBAR (to its five digits) but for CHAN, CHAN1 and BOX, where MYSTRAN takes the web's share
+  of the height ((h − 2 t_f)/h), which tends to 1 for thin walls: 0.998 for a square box with walls a
+  thousandth of its width, 0.5 here, 0.42 by Cowper's thin square tube.
 
 Not supported (an error names them): BOX1, CHAN2, HAT1, DBOX, whose orientation could not be checked
 against a reference here (MYSTRAN 18 and the dimensions' definitions pyNastran quotes disagree on CHAN2's).
@@ -210,8 +209,17 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
     return SectionConstants(area, i1, i2, i12, float(thin), *_shear_factors(kind, d, rectangles, area))
 
 
+def _cowper_tee(flange_width: float, flange: float, stem: float, web: float) -> float:
+    """Cowper's shear coefficient of a T section for shear along its stem (ν = 0); ``stem``: the web's length
+    out of the flange."""
+    height = stem + 0.5 * flange
+    m = flange_width * flange / (height * web)
+    n = flange_width / height
+    return 10 * (1 + 4 * m) ** 2 / (12 + 96 * m + 276 * m**2 + 192 * m**3 + 30 * n**2 * m * (1 + m))
+
+
 def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: float) -> tuple[float, float]:
-    """K1, K2 by the module's wall rule: webs between flanges whole, free-ended walls at 5/6."""
+    """K1, K2 (see the module's docstring): Cowper's T stems, webs between flanges whole, free walls at 5/6."""
     pieces = [dy * dz for _, _, dy, dz in rectangles]
     free = 5 / 6
     if kind == "BAR":
@@ -222,10 +230,10 @@ def _shear_factors(kind: str, d: np.ndarray, rectangles: list[Rectangle], area: 
         return free * sum(pieces[:-1]) / area, pieces[-1] / area
     if kind in ("T", "T2"):
         width, height, flange, web = d
-        return free * web * height / area, free * width * flange / area
+        return _cowper_tee(width, flange, height - flange, web), free * width * flange / area
     if kind == "T1":
         flange_height, web_length, flange, web = d
-        return free * flange_height * flange / area, free * web_length * web / area
+        return free * flange_height * flange / area, _cowper_tee(flange_height, flange, web_length, web)
     if kind == "CROSS":
         arms, upright, height, arm = d
         return free * upright * height / area, free * (arms + upright) * arm / area
