@@ -9,7 +9,7 @@ tests/test_beam_sections.py.
 
 - Open and solid sections made of rectangles (T, T1, T2, I, I1, H, CHAN, CHAN1, CROSS, Z, L, HAT): A, I1,
   I2, I12 exact for the rectangles; J = Σ b t³/3 of the rectangles (thin-walled open section, Roark's Formulas
-  table 10.1 case 25; each junction counted once, in the rectangle listed first below).
+  table 10.1; each junction counted once, in the rectangle listed first below).
 - BAR: Saint-Venant's rectangle for J (Roark table 10.1 case 4). BOX: Bredt-Batho on the wall centre lines,
   J = 4 A_m² / ∮ ds/t. ROD, TUBE, TUBE2: polar moments. HEXA (a rectangle DIM2 − 2 DIM1 wide with a
   triangle DIM1 deep on either side, DIM3 high): A, I1, I2 exact, J by Saint-Venant's approximation for
@@ -21,9 +21,9 @@ tests/test_beam_sections.py.
   stem to the flange's mid-plane. Other walls by one rule, their area along the shear over A: a web between
   two flanges (I, I1, H, Z, CHAN, CHAN1, BOX; a HAT's webs and crown) whole, a free-ended wall (flanges, a
   CROSS's arms, an L's legs, a HAT's brims, each over its full length) at 5/6; HEXA 5/6. All this is MYSTRAN
-  18's equivalent PBAR (to its five digits) but for CHAN, CHAN1 and BOX, where MYSTRAN takes the web's share
-  of the height ((h − 2 t_f)/h), which tends to 1 for thin walls: 0.998 for a square box with walls a
-  thousandth of its width, 0.5 here, 0.42 by Cowper's thin square tube.
+  18's equivalent PBAR (to its five digits) but for CHAN, CHAN1, BOX and HAT (L it has not), where MYSTRAN
+  takes the web's share of the height ((h − 2 t_f)/h), which tends to 1 for thin walls: 0.998 for a square
+  box with walls a thousandth of its width, 0.5 here, 0.42 by Cowper's thin square tube.
 
 Not supported (an error names them): BOX1, CHAN2, HAT1, DBOX, whose orientation could not be checked
 against a reference here (MYSTRAN 18 and the dimensions' definitions pyNastran quotes disagree on CHAN2's).
@@ -161,7 +161,7 @@ def _of_rectangles(rectangles: list[Rectangle]) -> tuple[float, float, float, fl
 
 
 def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
-    """A, I1, I2, I12 and J of a PBARL/PBEAML section ``kind`` with dimensions ``dims`` (DIM1, DIM2, ...).
+    """A, I1, I2, I12, J, K1 and K2 of a PBARL/PBEAML section ``kind`` with dimensions ``dims`` (DIM1, ...).
 
     Raises ValueError naming the section, the dimension and what is allowed."""
     kind = kind.upper()
