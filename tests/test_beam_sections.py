@@ -241,3 +241,85 @@ def test_z_section_cantilever_bends_in_its_principal_axes(tmp_path) -> None:
     tip = modes.shapes[40 * 6 + 1:40 * 6 + 3, 0]  # (v, w) of the free end in the first mode
     cosine = abs(tip @ directions[:, 0]) / np.linalg.norm(tip)
     assert cosine == pytest.approx(1.0, abs=1e-6)
+
+
+def _pbeam_beam_deck(path, element: str, offset: float, n_el: int = 40, length: float = 2.0):
+    """A pinned beam (torsion held at both ends, axially free at the far one) of PBEAM with its neutral axis
+    at N1 = ``offset``, N2 = 0 from the axis at both ends, K1 = K2 = 0 (shear-rigid); coupled mass."""
+    def number(x: float) -> str:
+        text = f"{x:.6g}"
+        return f"{text if ('.' in text or 'e' in text) else text + '.':<8s}"
+    values = "".join(number(v) for v in (4e-4, 8e-8, 3e-8, 0.0, 2e-9, 0.0))
+    lines = ["SOL 103", "CEND", "SPC = 1", "BEGIN BULK", "PARAM   COUPMASS 1",
+             "MAT1    1       7.+10           .3      2700.", f"PBEAM   1       1       {values}",
+             "        " + "0.      " * 8, "", "        " + "0.      " * 8,
+             "        " + "0.      " * 4 + (number(offset) + "0.      ") * 2]
+    for k in range(n_el + 1):
+        lines.append(f"GRID    {k + 1:<8d}        {number(length * k / n_el)}0.      0.")
+    for k in range(n_el):
+        lines.append(f"{element:<8s}{k + 1:<8d}1       {k + 1:<8d}{k + 2:<8d}0.      1.      0.")
+    lines += ["SPC1    1       1234    1", f"SPC1    1       234     {n_el + 1}", "ENDDATA"]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_cbeam_neutral_axis_off_the_shear_centre(tmp_path) -> None:
+    """A CBEAM's mass on its neutral axis, off its axis (the shear centre) by n_y: a pinned beam's bending in
+    plane 2 and its torsion couple, w_c = w + n_y θx. Closed form for the first sine mode (k = π/L):
+    det([[E I2 k⁴, 0], [0, G J k²]] − ω² [[μ, μ n_y], [μ n_y, ρ I_p + μ n_y²]]) = 0; bending in plane 1,
+    axially free, stays E I1's (the neutral axis stretches freely). CBAR ignores the offset, as Nastran's."""
+    E, G, rho, length = 7e10, 7e10 / 2.6, 2700.0, 2.0
+    area, i1, i2, torsion, n_y = 4e-4, 8e-8, 3e-8, 2e-9, 0.012
+    k = np.pi / length
+    mu, polar = rho * area, rho * (i1 + i2)
+
+    def coupled(offset: float) -> np.ndarray:
+        stiffness = np.diag([E * i2 * k**4, G * torsion * k**2])
+        mass = np.array([[mu, mu * offset], [mu * offset, polar + mu * offset**2]])
+        from scipy.linalg import eigh
+        return np.sqrt(eigh(stiffness, mass, eigvals_only=True)) / (2 * np.pi)
+
+    plane1 = np.sqrt(E * i1 * k**4 / mu) / (2 * np.pi)
+    beam = normal_modes(read_structure(_pbeam_beam_deck(tmp_path / "cbeam.bdf", "CBEAM", n_y)), 4).frequencies_hz
+    bending, torsional = coupled(n_y)
+    assert beam[0] == pytest.approx(bending, rel=1e-5)
+    assert beam[1] == pytest.approx(plane1, rel=1e-3)  # rotary-inertia order: the axial mass on the axis
+    assert beam[3] == pytest.approx(torsional, rel=1e-3)
+    assert bending < coupled(0.0)[0] * 0.995  # the coupling is seen: 17.19 against 17.32 Hz
+    bar = normal_modes(read_structure(_pbeam_beam_deck(tmp_path / "cbar.bdf", "CBAR", n_y)), 1).frequencies_hz
+    assert bar[0] == pytest.approx(coupled(0.0)[0], rel=1e-5)
+
+
+def test_pbeaml_neutral_axis_from_the_shear_centre(tmp_path) -> None:
+    """PBEAML sections put a CBEAM's neutral axis at the section's centroid from its shear centre: a T2's
+    shear centre at its flange's mid-plane, a channel's behind its web by 3 b² t_f / (6 b t_f + h t_w),
+    which the walls' shear flow (shear_centre_of_walls) gives independently for a thin channel; free-free
+    CBEAMs of PBEAML CHAN and L (I12 ≠ 0: offsets turned to the principal axes) keep exactly six zero modes."""
+    from aerotailor.structure.beam_sections import shear_centre_of_walls
+
+    width, height, flange, web = MYSTRAN["T2"][0]
+    tee = section_constants("T2", MYSTRAN["T2"][0])
+    flange_area, web_area = width * flange, web * (height - flange)
+    centroid = (flange_area * flange / 2 + web_area * (flange + (height - flange) / 2)) / (flange_area + web_area)
+    assert (tee.centroid_y, tee.centroid_z) == pytest.approx((centroid - flange / 2, 0.0), abs=1e-15)
+    t, w, h = 0.001, 0.1, 0.3
+    b, mid = w - t / 2, h - t
+    channel = section_constants("CHAN", [w, h, t, t])
+    walls = shear_centre_of_walls([(mid / 2, b + t / 2), (mid / 2, t / 2), (-mid / 2, t / 2), (-mid / 2, b + t / 2)],
+                                  across=False)
+    centroid_z = (2 * w * t * w / 2 + (h - 2 * t) * t * t / 2) / channel.area
+    assert channel.centroid_z == pytest.approx(centroid_z - walls, rel=1e-6)
+    turned = [(z, y) for y, z in [(mid / 2, b), (mid / 2, 0.0), (-mid / 2, 0.0), (-mid / 2, b)]]  # y and z swapped
+    assert shear_centre_of_walls(turned, across=True) == pytest.approx(-3 * b**2 / (6 * b + mid), rel=1e-6)
+    for kind, dims in (("CHAN", [0.03, 0.05, 0.003, 0.004]), ("L", [0.03, 0.05, 0.003, 0.004])):
+        deck = new_deck()
+        aluminium(deck)
+        deck.add_pbeaml(1, 1, kind, [0.0], [dims])
+        for k in range(11):
+            deck.add_grid(k + 1, [k / 10, 0.0, 0.0])
+        for k in range(10):
+            deck.add_cbeam(k + 1, 1, [k + 1, k + 2], [0.0, 1.0, 0.0], None)
+        model = read_structure(write(deck, tmp_path / f"free_{kind}.bdf"))
+        assert np.max(np.abs(model.beams.neutral_axis[0])) > 0.005
+        frequencies = normal_modes(model, 8).frequencies_hz
+        assert np.sum(frequencies < 1e-3 * frequencies[-1]) == 6, kind

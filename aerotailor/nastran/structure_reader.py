@@ -372,7 +372,7 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
             ends = np.array([astuple(section_constants(kind, dims)) for dims in stations])
         except ValueError as exc:
             raise InputError(f"{where}: {exc}") from None
-        area, i1, i2, i12, torsion, k1, k2 = ends.mean(axis=0)
+        area, i1, i2, i12, torsion, k1, k2 = ends.mean(axis=0)[:7]
         values = (area, i1, i2, torsion, k1, k2, prop.Nsm())
     elif prop.type == "PBEAM":
         def mean(arr):
@@ -391,6 +391,27 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
     if i12 and values[1] * values[2] <= i12**2:
         raise InputError(f"{where}: I1 I2 = {values[1] * values[2]!r} must exceed I12² = {i12**2!r}")
     return (*values, i12, prop.mid_ref)
+
+
+def _cbeam_centres(prop, source: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """A CBEAM's neutral axis (y, z) from its axis (the shear centre), its nonstructural mass's centre and
+    nonstructural torsional inertia per length (PBEAM N1, N2, M1, M2, NSI; PBEAML: the section's centroid
+    from its shear centre, aerotailor.structure.beam_sections, the nonstructural mass on the axis); the mean
+    of the end stations. Other properties: all on the axis."""
+    if prop.type == "PBEAML":
+        kind = str(prop.beam_type).upper()
+        try:
+            ends = [section_constants(kind, dims) for dims in (prop.dim[0], prop.dim[-1])]
+        except ValueError as exc:
+            raise InputError(f"{source}: PBEAML {prop.pid}: {exc}") from None
+        neutral = np.mean([[e.centroid_y, e.centroid_z] for e in ends], axis=0)
+        return neutral, np.zeros(2), 0.0
+    if prop.type == "PBEAM":
+        neutral = 0.5 * np.array([(prop.n1a or 0.0) + (prop.n1b or 0.0), (prop.n2a or 0.0) + (prop.n2b or 0.0)])
+        centre = 0.5 * np.array([(prop.m1a or 0.0) + (prop.m1b or 0.0), (prop.m2a or 0.0) + (prop.m2b or 0.0)])
+        inertia = 0.5 * float(np.asarray(prop.nsia or 0.0).ravel()[0] + np.asarray(prop.nsib or 0.0).ravel()[0])
+        return neutral, centre, inertia
+    return np.zeros(2), np.zeros(2), 0.0
 
 
 def _offset_vector(points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
@@ -445,8 +466,15 @@ def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -
             wb = _offset_vector(points, nodes[1], elem.wb, offt[2], where)
             if elem.type == "CBEAM" and (getattr(elem, "sa", 0) or getattr(elem, "sb", 0)):
                 raise InputError(f"{where}: warping scalar points SA/SB are not supported")
-        rows.append((eid, nodes, mat.e, mat.g, area, i1, i2, j, k1, k2, (mat.rho or 0.0) * area + nsm, v, wa, wb,
-                     is_rod, pid, mat.rho or 0.0, i12))
+        neutral, nonstructural_at, nonstructural_inertia = (
+            _cbeam_centres(elem.pid_ref, source) if elem.type == "CBEAM" else (np.zeros(2), np.zeros(2), 0.0))
+        structural = (mat.rho or 0.0) * area
+        mass = structural + nsm
+        centre = (structural * neutral + nsm * nonstructural_at) / mass if mass > 0 else neutral
+        spread = (structural * np.sum((neutral - centre) ** 2) + nsm * np.sum((nonstructural_at - centre) ** 2)
+                  + nonstructural_inertia)
+        rows.append((eid, nodes, mat.e, mat.g, area, i1, i2, j, k1, k2, mass, v, wa, wb,
+                     is_rod, pid, mat.rho or 0.0, i12, neutral, centre, spread))
     n = len(rows)
 
     def col(k, dtype=float, shape=()):
@@ -456,7 +484,8 @@ def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -
                  i2=col(6), i12=col(17), j=col(7), k1=col(8), k2=col(9), mass_per_length=col(10), density=col(16),
                  v=col(11, float, (3,)),
                  offset_a=col(12, float, (3,)), offset_b=col(13, float, (3,)), is_rod=col(14, bool),
-                 property_ids=col(15, np.int64))
+                 property_ids=col(15, np.int64), neutral_axis=col(18, float, (2,)), mass_centre=col(19, float, (2,)),
+                 extra_torsional_inertia=col(20))
 
 
 def _scalar_dof_pair(card, dofs, where: str) -> list[int]:

@@ -7,8 +7,13 @@ x, z = x × y. Plane 1 (x-y, I1) bends with v, θz; plane 2 (x-z, I2) with w, θ
 shear-rigid (φ = 0). A product of inertia I12 = ∫ y z dA ≠ 0 (Z or L sections) bends the beam in its
 principal axes, y and z turned about x by α = ½ atan(2 I12 / (I1 − I2)) (|α| <= 45°), with
 I1' = I1 cos²α + 2 I12 sin α cos α + I2 sin²α and I2' = I1 + I2 − I1'; as in Nastran's CBAR, K1 and K2
-are then ignored (shear-rigid). Mass: lumped (half the mass and torsional inertia ρ(I1+I2)L at each end) or
-coupled (consistent axial, torsional and Euler-Bernoulli transverse mass).
+are then ignored (shear-rigid). A CBEAM's neutral axis may lie off its axis (the shear centre, through
+the grids and end offsets), n = (n_y, n_z): extension acts there, u_n = u + n_z θy − n_y θz, while bending
+and torsion stay about the axis (Vlasov's thin-walled beam with centroidal principal moments); its mass
+sits at the mass centre c, v_c = v − c_z θx, w_c = w + c_y θx (lumped, or consistent with the Hermite
+transverse and linear torsional shapes), which couples bending with torsion. Mass: lumped (half the mass
+and torsional inertia ρ(I1+I2)L at each end) or coupled (consistent axial, torsional and Euler-Bernoulli
+transverse mass).
 """
 
 from __future__ import annotations
@@ -48,17 +53,22 @@ def beam_frames(beams: Beams, xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([ex, ey, ez], axis=1), length
 
 
-def principal_axes(beams: Beams, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Frames turned to the principal axes of the sections with I12 ≠ 0, and I1, I2 about those axes."""
+def _principal_angle(beams: Beams) -> np.ndarray:
+    """α = ½ atan(2 I12 / (I1 − I2)), |α| <= 45° (0 where I12 = 0)."""
     i1, i2, i12 = beams.i1, beams.i2, beams.i12
-    skewed = i12 != 0
-    if not np.any(skewed):
-        return frames, i1, i2
     difference = i1 - i2
     with np.errstate(divide="ignore"):
         alpha = np.where(difference != 0, 0.5 * np.arctan(2 * i12 / np.where(difference != 0, difference, 1.0)),
                          np.sign(i12) * np.pi / 4)
-    alpha = np.where(skewed, alpha, 0.0)
+    return np.where(i12 != 0, alpha, 0.0)
+
+
+def principal_axes(beams: Beams, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Frames turned to the principal axes of the sections with I12 ≠ 0, and I1, I2 about those axes."""
+    i1, i2, i12 = beams.i1, beams.i2, beams.i12
+    if not np.any(i12 != 0):
+        return frames, i1, i2
+    alpha = _principal_angle(beams)
     c, s = np.cos(alpha), np.sin(alpha)
     principal_1 = i1 * c**2 + 2 * i12 * s * c + i2 * s**2
     turned = frames.copy()
@@ -93,18 +103,52 @@ def _consistent_transverse(m: np.ndarray, length: np.ndarray, sign: float) -> np
     return (m * L / 420.0)[:, None, None] * k
 
 
+def _in_principal_axes(offsets: np.ndarray | None, beams: Beams, ne: int) -> np.ndarray:
+    """(y, z) offsets given in the element axes, in the principal axes of :func:`principal_axes`."""
+    if offsets is None:
+        return np.zeros((ne, 2))
+    alpha = _principal_angle(beams)
+    c, s = np.cos(alpha), np.sin(alpha)
+    return np.column_stack([c * offsets[:, 0] + s * offsets[:, 1], -s * offsets[:, 0] + c * offsets[:, 1]])
+
+
+def _torsion_transverse_mass(mass: np.ndarray, length: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Consistent mass coupling of the transverse (Hermite) and torsional (linear) shapes for a mass per
+    length at ``centre``: ∫ μ N_vᵀ N_θ dx (4 x 2, per plane, the plane's rotation sign included) times −c_z
+    (plane 1) and c_y (plane 2), and μ |c|² ∫ N_θᵀ N_θ dx (2 x 2)."""
+    L = length
+    zero = 0 * L
+
+    def hermite_linear(sign: float) -> np.ndarray:
+        return np.stack([np.stack([7 / 20 + zero, 3 / 20 + zero], -1),
+                         np.stack([sign * L / 20, sign * L / 30], -1),
+                         np.stack([3 / 20 + zero, 7 / 20 + zero], -1),
+                         np.stack([-sign * L / 30, -sign * L / 20], -1)], -2) * (mass * L)[:, None, None]
+
+    plane1 = -centre[:, 1, None, None] * hermite_linear(1.0)
+    plane2 = centre[:, 0, None, None] * hermite_linear(-1.0)
+    torsion = (mass * L * np.sum(centre**2, axis=1) / 6)[:, None, None] * np.array([[2.0, 1.0], [1.0, 2.0]])
+    return plane1, plane2, torsion
+
+
 def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np.ndarray, np.ndarray]:
     """Element stiffness and mass (ne, 12, 12) in basic, acting on the grid DOFs (offsets included)."""
     ne = len(beams.ids)
     frames, L = beam_frames(beams, xyz)
     frames, i1, i2 = principal_axes(beams, frames)
+    neutral = _in_principal_axes(beams.neutral_axis, beams, ne)
+    centre = _in_principal_axes(beams.mass_centre, beams, ne)
     shear_flexible = beams.i12 == 0  # Nastran ignores K1, K2 of a section with I12 ≠ 0
     k = np.zeros((ne, 12, 12))
     axial = beams.E * beams.area / L
     torsion = beams.G * beams.j / L
-    for i, j, value in ((0, 0, 1), (0, 6, -1), (6, 0, -1), (6, 6, 1)):
-        k[:, i, j] = value * axial
-        k[:, i + 3, j + 3] = value * torsion
+    for i, j, value in ((3, 3, 1), (3, 9, -1), (9, 3, -1), (9, 9, 1)):
+        k[:, i, j] = value * torsion
+    # extension of the neutral axis: u_n(B) − u_n(A) with u_n = u + n_z θy − n_y θz
+    stretch = np.zeros((ne, 12))
+    stretch[:, [0, 4, 5]] = np.column_stack([-np.ones(ne), -neutral[:, 1], neutral[:, 0]])
+    stretch[:, [6, 10, 11]] = np.column_stack([np.ones(ne), neutral[:, 1], -neutral[:, 0]])
+    k += axial[:, None, None] * stretch[:, :, None] * stretch[:, None, :]
     bend = ~beams.is_rod
     with np.errstate(divide="ignore", invalid="ignore"):
         phi1 = np.where((beams.k1 > 0) & shear_flexible, 12 * beams.E * i1 / (beams.k1 * beams.area * beams.G * L**2),
@@ -122,8 +166,12 @@ def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np
 
     m = np.zeros((ne, 12, 12))
     total = beams.mass_per_length * L
-    # torsional inertia ρ I_p per length, with the polar moment I_p = I1 + I2 of the section
+    # torsional inertia ρ I_p per length about the mass centre, with the polar moment I_p = I1 + I2 of the
+    # section (plus a CBEAM's nonstructural inertia); the mass centre's offset adds μ |c|² below
     polar = beams.density * (beams.i1 + beams.i2) * L
+    if beams.extra_torsional_inertia is not None:
+        polar = polar + beams.extra_torsional_inertia * L
+    torsion_dofs = np.array([3, 9])
     if coupled_mass:
         for i, j, value in ((0, 0, 2), (0, 6, 1), (6, 0, 1), (6, 6, 2)):
             m[:, i, j] = value * total / 6.0
@@ -135,10 +183,20 @@ def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np
             m[:, i, j] = value * polar / 6.0
         m[:, idx1[:, None], idx1[None, :]] += _consistent_transverse(beams.mass_per_length * bend, L, 1.0)
         m[:, idx2[:, None], idx2[None, :]] += _consistent_transverse(beams.mass_per_length * bend, L, -1.0)
+        plane1, plane2, spin = _torsion_transverse_mass(beams.mass_per_length * bend, L, centre)
+        for idx, block in ((idx1, plane1), (idx2, plane2)):
+            m[:, idx[:, None], torsion_dofs[None, :]] += block
+            m[:, torsion_dofs[:, None], idx[None, :]] += np.swapaxes(block, 1, 2)
+        m[:, torsion_dofs[:, None], torsion_dofs[None, :]] += spin
     else:
         for d in (0, 1, 2, 6, 7, 8):
             m[:, d, d] = 0.5 * total
         m[:, 3, 3] = m[:, 9, 9] = 0.5 * polar
+        half = 0.5 * total * bend
+        for v, w, x in ((1, 2, 3), (7, 8, 9)):  # v_c = v − c_z θx, w_c = w + c_y θx at each end
+            m[:, v, x] = m[:, x, v] = -half * centre[:, 1]
+            m[:, w, x] = m[:, x, w] = half * centre[:, 0]
+            m[:, x, x] += half * np.sum(centre**2, axis=1)
 
     # local -> basic at the offset ends -> grid DOFs
     rot = np.zeros((ne, 12, 12))

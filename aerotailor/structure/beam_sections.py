@@ -44,8 +44,9 @@ DIMENSIONS = {"ROD": 1, "TUBE": 2, "TUBE2": 2, "BAR": 2, "BOX": 4, "I": 6, "I1":
 
 @dataclass(frozen=True)
 class SectionConstants:
-    """A, I1 = ∫y² dA, I2 = ∫z² dA, I12 = ∫yz dA about the centroid, the torsion constant J and the shear
-    factors K1, K2 (0: shear-rigid)."""
+    """A, I1 = ∫y² dA, I2 = ∫z² dA, I12 = ∫yz dA about the centroid, the torsion constant J, the shear
+    factors K1, K2 (0: shear-rigid) and the centroid's (y, z) from the shear centre (a CBEAM's neutral axis
+    and mass centre from its axis)."""
 
     area: float
     i1: float
@@ -54,6 +55,8 @@ class SectionConstants:
     torsion: float
     k1: float = 0.0
     k2: float = 0.0
+    centroid_y: float = 0.0
+    centroid_z: float = 0.0
 
 
 def _require(condition: bool, kind: str, text: str) -> None:
@@ -206,7 +209,69 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
     if kind == "BAR":
         a, b = max(d), min(d)
         thin = a * b**3 * (1.0 / 3.0 - 0.21 * b / a * (1.0 - b**4 / (12.0 * a**4)))
-    return SectionConstants(area, i1, i2, i12, float(thin), *_shear_factors(kind, d, rectangles, area))
+    y, z, dy, dz = (np.array(column) for column in zip(*rectangles, strict=True))
+    centroid = np.array([dy * dz @ y, dy * dz @ z]) / area
+    return SectionConstants(area, i1, i2, i12, float(thin), *_shear_factors(kind, d, rectangles, area),
+                            *(centroid - _shear_centre(kind, d, centroid)))
+
+
+def _shear_centre(kind: str, d: np.ndarray, centroid: np.ndarray) -> np.ndarray:
+    """(y, z) of the shear centre in the rectangles' frame (thin-walled theory; Roark's Formulas, table 9.2):
+    T, T1, T2, L where their walls' mid-planes meet; an I of unequal flanges on the web, dividing the flanges'
+    distance in the ratio of their own moments of inertia about the web; CHAN, CHAN1 behind the web by
+    e = 3 b² t_f / (6 b t_f + h t_w) (b, h on the mid-lines); HAT on its axis, from its walls' shear flow under
+    a shear force across (:func:`shear_centre_of_walls`); the doubly or point symmetric at the centroid."""
+    if kind == "T2":
+        return np.array([0.5 * d[2], 0.0])
+    if kind == "T":
+        return np.array([d[1] - 0.5 * d[2], 0.0])
+    if kind == "T1":
+        return np.array([0.0, 0.5 * d[2]])
+    if kind == "L":
+        return np.array([0.5 * d[2], 0.5 * d[3]])
+    if kind == "I":
+        height, bottom, top, web, t_bottom, t_top = d
+        own_bottom, own_top = t_bottom * bottom**3, t_top * top**3
+        y_bottom, y_top = 0.5 * t_bottom, height - 0.5 * t_top
+        return np.array([y_bottom + (y_top - y_bottom) * own_top / (own_top + own_bottom), 0.0])
+    if kind in ("CHAN", "CHAN1"):
+        if kind == "CHAN":
+            width, height, web, flange = d
+        else:
+            overhang, web, inner, height = d
+            width, flange = overhang + web, 0.5 * (height - inner)
+        b, h = width - 0.5 * web, height - flange
+        return np.array([0.0, 0.5 * web - 3 * b**2 * flange / (6 * b * flange + h * web)])
+    if kind == "HAT":
+        height, t, crown, brim = d
+        foot, top, web, tip = 0.5 * t, height - 0.5 * t, 0.5 * (crown - t), 0.5 * crown + brim
+        walls = [(foot, -tip), (foot, -web), (top, -web), (top, web), (foot, web), (foot, tip)]
+        return np.array([shear_centre_of_walls(walls, across=True), 0.0])
+    return centroid
+
+
+def shear_centre_of_walls(walls: list[tuple[float, float]], across: bool, points: int = 4001) -> float:
+    """The shear centre of an open section of walls of one thickness along the polyline ``walls`` ((y, z)
+    corners, from one free end to the other; thin-walled theory): under a shear force V along z
+    (``across``) the shear flow q(s) = −(V/I_z) ∫₀ˢ (z − z̄) t ds, its moment about the origin over V gives
+    the centre's y; under V along y, its z. Exact for a polyline to the quadrature's rounding."""
+    corners = np.asarray(walls, dtype=float)
+    steps = [np.linspace(a, b, points) for a, b in zip(corners[:-1], corners[1:], strict=True)]
+    path = np.concatenate([steps[0]] + [step[1:] for step in steps[1:]])
+    segment = np.diff(path, axis=0)
+    length = np.linalg.norm(segment, axis=1)
+    middle = 0.5 * (path[1:] + path[:-1])
+    along = 1 if across else 0  # the coordinate along the force
+    centre = np.sum(middle[:, along] * length) / np.sum(length)
+    offset = middle[:, along] - centre
+    inertia = np.sum(offset**2 * length)
+    first = np.cumsum(offset * length) - 0.5 * offset * length  # ∫₀ˢ (ζ − ζ̄) ds at each piece's middle
+    flow = -first / inertia  # per unit V and unit thickness
+    force = flow * length  # along the path's tangent
+    tangent = segment / length[:, None]
+    resultant = np.sum(force[:, None] * tangent, axis=0)
+    moment = np.sum(force * (middle[:, 0] * tangent[:, 1] - middle[:, 1] * tangent[:, 0]))
+    return float(moment / resultant[1]) if across else float(-moment / resultant[0])
 
 
 def _cowper_tee(flange_width: float, flange: float, stem: float, web: float) -> float:

@@ -99,6 +99,11 @@ class Beams:
     offset_b: np.ndarray
     is_rod: np.ndarray  # axial + torsion only
     property_ids: np.ndarray
+    # CBEAM: the neutral axis and the mass centre (y, z) in the element axes from the beam's axis (its shear
+    # centre), and a nonstructural torsional inertia per length; None: on the axis, none
+    neutral_axis: np.ndarray | None = None  # (ne, 2)
+    mass_centre: np.ndarray | None = None  # (ne, 2)
+    extra_torsional_inertia: np.ndarray | None = None  # (ne,) per length, about the mass centre
 
 
 @dataclass
