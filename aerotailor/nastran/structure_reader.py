@@ -358,10 +358,14 @@ def _read_shells(model: BDF, elements: list, source: str, points: Points) -> She
     )
 
 
-def _beam_section(prop, source: str) -> tuple[float, float, float, float, float, float, float, float, object]:
-    """(A, I1, I2, J, K1, K2, NSM, I12, material) of PBAR/PBARL/PBEAM/PBEAML/PROD (PBEAM, PBEAML: the mean
-    of their end stations' constants)."""
+def _beam_section(prop, source: str) -> tuple:
+    """(A, I1, I2, J, K1, K2, NSM, I12, material, centres) of PBAR/PBARL/PBEAM/PBEAML/PROD (PBEAM, PBEAML:
+    the mean of their end stations' constants). ``centres``, for a CBEAM: its neutral axis (y, z) from its
+    axis (the shear centre), its nonstructural mass's centre and nonstructural torsional inertia per length
+    (PBEAM N1, N2, M1, M2, NSI; PBEAML: the section's centroid from its shear centre,
+    aerotailor.structure.beam_sections, the nonstructural mass on the axis; others: all on the axis)."""
     where = f"{source}: {prop.type} {prop.pid}"
+    centres = (np.zeros(2), np.zeros(2), 0.0)
     if prop.type == "PBAR":
         values = (prop.A, prop.i1, prop.i2, prop.j, prop.k1, prop.k2, prop.nsm)
         i12 = prop.i12
@@ -372,13 +376,18 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
             ends = np.array([astuple(section_constants(kind, dims)) for dims in stations])
         except ValueError as exc:
             raise InputError(f"{where}: {exc}") from None
-        area, i1, i2, i12, torsion, k1, k2 = ends.mean(axis=0)[:7]
+        area, i1, i2, i12, torsion, k1, k2, centroid_y, centroid_z = ends.mean(axis=0)
         values = (area, i1, i2, torsion, k1, k2, prop.Nsm())
+        if prop.type == "PBEAML":
+            centres = (np.array([centroid_y, centroid_z]), np.zeros(2), 0.0)
     elif prop.type == "PBEAM":
         def mean(arr):
             return 0.5 * (arr[0] + arr[-1])
         values = (mean(prop.A), mean(prop.i1), mean(prop.i2), mean(prop.j), prop.k1, prop.k2, mean(prop.nsm))
         i12 = mean(prop.i12)
+        centres = (0.5 * np.array([(prop.n1a or 0.0) + (prop.n1b or 0.0), (prop.n2a or 0.0) + (prop.n2b or 0.0)]),
+                   0.5 * np.array([(prop.m1a or 0.0) + (prop.m1b or 0.0), (prop.m2a or 0.0) + (prop.m2b or 0.0)]),
+                   0.5 * float(np.asarray(prop.nsia or 0.0).ravel()[0] + np.asarray(prop.nsib or 0.0).ravel()[0]))
     elif prop.type == "PROD":
         values = (prop.A, 0.0, 0.0, prop.j, 0.0, 0.0, prop.nsm)
         i12 = 0.0
@@ -390,28 +399,7 @@ def _beam_section(prop, source: str) -> tuple[float, float, float, float, float,
         raise InputError(f"{where}: A, I1, I2, J = {values[:4]} must be >= 0")
     if i12 and values[1] * values[2] <= i12**2:
         raise InputError(f"{where}: I1 I2 = {values[1] * values[2]!r} must exceed I12² = {i12**2!r}")
-    return (*values, i12, prop.mid_ref)
-
-
-def _cbeam_centres(prop, source: str) -> tuple[np.ndarray, np.ndarray, float]:
-    """A CBEAM's neutral axis (y, z) from its axis (the shear centre), its nonstructural mass's centre and
-    nonstructural torsional inertia per length (PBEAM N1, N2, M1, M2, NSI; PBEAML: the section's centroid
-    from its shear centre, aerotailor.structure.beam_sections, the nonstructural mass on the axis); the mean
-    of the end stations. Other properties: all on the axis."""
-    if prop.type == "PBEAML":
-        kind = str(prop.beam_type).upper()
-        try:
-            ends = [section_constants(kind, dims) for dims in (prop.dim[0], prop.dim[-1])]
-        except ValueError as exc:
-            raise InputError(f"{source}: PBEAML {prop.pid}: {exc}") from None
-        neutral = np.mean([[e.centroid_y, e.centroid_z] for e in ends], axis=0)
-        return neutral, np.zeros(2), 0.0
-    if prop.type == "PBEAM":
-        neutral = 0.5 * np.array([(prop.n1a or 0.0) + (prop.n1b or 0.0), (prop.n2a or 0.0) + (prop.n2b or 0.0)])
-        centre = 0.5 * np.array([(prop.m1a or 0.0) + (prop.m1b or 0.0), (prop.m2a or 0.0) + (prop.m2b or 0.0)])
-        inertia = 0.5 * float(np.asarray(prop.nsia or 0.0).ravel()[0] + np.asarray(prop.nsib or 0.0).ravel()[0])
-        return neutral, centre, inertia
-    return np.zeros(2), np.zeros(2), 0.0
+    return (*values, i12, prop.mid_ref, centres)
 
 
 def _offset_vector(points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
@@ -437,20 +425,21 @@ def _mcid_normal_to_element(shells: Shells, points: Points) -> list[str]:
 
 
 def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -> Beams:
-    rows = []
+    rows, sections = [], {}  # the constants of each property, computed once
     for eid, elem in elements:
         if elem.type not in ("CBAR", "CBEAM", "CROD", "CONROD"):
             continue
         where = f"{source}: {elem.type} {eid}"
         nodes = pidx(list(elem.node_ids), f"{elem.type} {eid}")
         if elem.type == "CONROD":
-            section = (elem.A, 0.0, 0.0, elem.j or 0.0, 0.0, 0.0, elem.nsm or 0.0, 0.0, elem.mid_ref)
+            section = (elem.A, 0.0, 0.0, elem.j or 0.0, 0.0, 0.0, elem.nsm or 0.0, 0.0, elem.mid_ref, None)
             pid = 0
         else:
-            prop = elem.pid_ref
-            section = _beam_section(prop, source)
             pid = elem.pid
-        area, i1, i2, j, k1, k2, nsm, i12, mat = section
+            if pid not in sections:
+                sections[pid] = _beam_section(elem.pid_ref, source)
+            section = sections[pid]
+        area, i1, i2, j, k1, k2, nsm, i12, mat, centres = section
         if mat.type != "MAT1":
             raise InputError(f"{where}: beam material {mat.mid} is a {mat.type}; beams take MAT1")
         is_rod = elem.type in ("CROD", "CONROD")
@@ -467,7 +456,7 @@ def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -
             if elem.type == "CBEAM" and (getattr(elem, "sa", 0) or getattr(elem, "sb", 0)):
                 raise InputError(f"{where}: warping scalar points SA/SB are not supported")
         neutral, nonstructural_at, nonstructural_inertia = (
-            _cbeam_centres(elem.pid_ref, source) if elem.type == "CBEAM" else (np.zeros(2), np.zeros(2), 0.0))
+            centres if elem.type == "CBEAM" else (np.zeros(2), np.zeros(2), 0.0))  # a CBAR ignores them
         structural = (mat.rho or 0.0) * area
         mass = structural + nsm
         centre = (structural * neutral + nsm * nonstructural_at) / mass if mass > 0 else neutral

@@ -100,12 +100,15 @@ def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
         _require(inner > 0 and web <= min(bottom, top), kind, "DIM5 + DIM6 < DIM1 and DIM4 <= DIM2, DIM3 are needed")
         return [(0.5 * t_bottom, 0.0, t_bottom, bottom), (height - 0.5 * t_top, 0.0, t_top, top),
                 (t_bottom + 0.5 * inner, 0.0, inner, web)]
-    if kind == "I1":
-        overhangs, web, inner, height = d
+    if kind in ("I1", "CHAN1", "Z"):  # DIM1 the flanges' overhang, DIM2 the web, DIM3 its height between them
+        overhang, web, inner, height = d
         _require(inner < height, kind, "DIM3 < DIM4 is needed")
-        flange = 0.5 * (height - inner)
+        flange, width = 0.5 * (height - inner), overhang + web
         at = 0.5 * (inner + flange)
-        return [(at, 0.0, flange, overhangs + web), (-at, 0.0, flange, overhangs + web), (0.0, 0.0, inner, web)]
+        # z of the top flange's, the bottom flange's and the web's centres
+        top, bottom, middle = {"I1": (0.0, 0.0, 0.0), "CHAN1": (0.5 * width, 0.5 * width, 0.5 * web),
+                               "Z": (-0.5 * overhang, 0.5 * overhang, 0.0)}[kind]
+        return [(at, top, flange, width), (-at, bottom, flange, width), (0.0, middle, inner, web)]
     if kind == "H":
         gap, flanges, height, web = d
         _require(web <= height, kind, "DIM4 <= DIM3 is needed")
@@ -117,25 +120,11 @@ def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
         at = 0.5 * (height - flange)
         return [(at, 0.5 * width, flange, width), (-at, 0.5 * width, flange, width),
                 (0.0, 0.5 * web, height - 2 * flange, web)]
-    if kind == "CHAN1":
-        overhang, web, inner, height = d
-        _require(inner < height, kind, "DIM3 < DIM4 is needed")
-        flange = 0.5 * (height - inner)
-        at = 0.5 * (inner + flange)
-        width = overhang + web
-        return [(at, 0.5 * width, flange, width), (-at, 0.5 * width, flange, width), (0.0, 0.5 * web, inner, web)]
     if kind == "CROSS":
         arms, upright, height, arm = d
         _require(arm <= height, kind, "DIM4 <= DIM3 is needed")
         side = 0.5 * upright + 0.25 * arms
         return [(0.0, 0.0, height, upright), (0.0, -side, arm, 0.5 * arms), (0.0, side, arm, 0.5 * arms)]
-    if kind == "Z":
-        overhang, web, inner, height = d
-        _require(inner < height, kind, "DIM3 < DIM4 is needed")
-        flange = 0.5 * (height - inner)
-        at = 0.5 * (inner + flange)
-        width = overhang + web
-        return [(at, -0.5 * overhang, flange, width), (-at, 0.5 * overhang, flange, width), (0.0, 0.0, inner, web)]
     if kind == "L":
         width, height, t_along_z, t_along_y = d
         _require(t_along_z < height and t_along_y < width, kind, "DIM3 < DIM2 and DIM4 < DIM1 are needed")
