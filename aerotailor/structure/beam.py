@@ -63,12 +63,12 @@ def _principal_angle(beams: Beams) -> np.ndarray:
     return np.where(i12 != 0, alpha, 0.0)
 
 
-def principal_axes(beams: Beams, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Frames turned to the principal axes of the sections with I12 ≠ 0, and I1, I2 about those axes."""
+def principal_axes(beams: Beams, frames: np.ndarray, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Frames turned by ``alpha`` (:func:`_principal_angle`) to the principal axes of the sections, and I1, I2
+    about those axes."""
     i1, i2, i12 = beams.i1, beams.i2, beams.i12
-    if not np.any(i12 != 0):
+    if not np.any(alpha != 0):
         return frames, i1, i2
-    alpha = _principal_angle(beams)
     c, s = np.cos(alpha), np.sin(alpha)
     principal_1 = i1 * c**2 + 2 * i12 * s * c + i2 * s**2
     turned = frames.copy()
@@ -103,11 +103,10 @@ def _consistent_transverse(m: np.ndarray, length: np.ndarray, sign: float) -> np
     return (m * L / 420.0)[:, None, None] * k
 
 
-def _in_principal_axes(offsets: np.ndarray | None, beams: Beams, ne: int) -> np.ndarray:
-    """(y, z) offsets given in the element axes, in the principal axes of :func:`principal_axes`."""
+def _in_principal_axes(offsets: np.ndarray | None, alpha: np.ndarray) -> np.ndarray:
+    """(y, z) offsets given in the element axes, in the principal axes turned by ``alpha``."""
     if offsets is None:
-        return np.zeros((ne, 2))
-    alpha = _principal_angle(beams)
+        return np.zeros((len(alpha), 2))
     c, s = np.cos(alpha), np.sin(alpha)
     return np.column_stack([c * offsets[:, 0] + s * offsets[:, 1], -s * offsets[:, 0] + c * offsets[:, 1]])
 
@@ -135,9 +134,10 @@ def beam_matrices(beams: Beams, xyz: np.ndarray, coupled_mass: bool) -> tuple[np
     """Element stiffness and mass (ne, 12, 12) in basic, acting on the grid DOFs (offsets included)."""
     ne = len(beams.ids)
     frames, L = beam_frames(beams, xyz)
-    frames, i1, i2 = principal_axes(beams, frames)
-    neutral = _in_principal_axes(beams.neutral_axis, beams, ne)
-    centre = _in_principal_axes(beams.mass_centre, beams, ne)
+    alpha = _principal_angle(beams)
+    frames, i1, i2 = principal_axes(beams, frames, alpha)
+    neutral = _in_principal_axes(beams.neutral_axis, alpha)
+    centre = _in_principal_axes(beams.mass_centre, alpha)
     shear_flexible = beams.i12 == 0  # Nastran ignores K1, K2 of a section with I12 ≠ 0
     k = np.zeros((ne, 12, 12))
     axial = beams.E * beams.area / L
