@@ -163,7 +163,7 @@ OTHER_DIMENSIONS = {"L": [0.1, 0.2, 0.01, 0.02], "HAT": [0.1, 0.02, 0.15, 0.03],
 def test_sections_as_polygons(kind) -> None:
     """A, I1, I2 and I12 of the sections built of rectangles equal the polygon integrals (Green's theorem)
     of their outlines, traced independently from the dimensions' definitions; L (which MYSTRAN 18 lacks):
-    also pyNastran 1.4.1's A and I12 (its I1, I2 are thin-walled approximations, +4.8 and -12 % here)."""
+    also pyNastran 1.4.1's A and I12 (its I1 and I2, by thin-walled formulas, are +4.8 and −12 % off here)."""
     dims = MYSTRAN[kind][0] if kind in MYSTRAN else OTHER_DIMENSIONS[kind]
     ours = section_constants(kind, dims)
     expected = _polygon_constants(_outline(kind, dims))
