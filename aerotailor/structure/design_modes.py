@@ -230,7 +230,8 @@ def _select(shells, mask: np.ndarray):
 
 def _only_shells(model: StructuralModel, shells) -> StructuralModel:
     """The model with only the given shells: no beams, masses, springs (for basis matrices)."""
-    empty_beams = replace(model.beams, **{f: getattr(model.beams, f)[:0] for f in model.beams.__dataclass_fields__})
+    empty_beams = replace(model.beams, **{f: None if getattr(model.beams, f) is None else getattr(model.beams, f)[:0]
+                                          for f in model.beams.__dataclass_fields__})  # the optional CBEAM centres
     empty_masses = replace(model.masses, node=model.masses.node[:0], matrix=model.masses.matrix[:0],
                            ids=model.masses.ids[:0], scalar_dofs=model.masses.scalar_dofs[:0],
                            scalar_values=model.masses.scalar_values[:0])
