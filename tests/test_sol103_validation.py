@@ -67,3 +67,16 @@ def test_ha144ds_grid_point_weight_generator(validation_dir) -> None:
     np.testing.assert_allclose(np.diag(props.inertia), [2.015528e05, 9.059246e05, 1.104993e06], rtol=1e-6)
     np.testing.assert_allclose(-props.inertia[0, 1], 1.001412e05, rtol=1e-6)
     np.testing.assert_allclose(-props.inertia[0, 2], 3.777671e03, rtol=1e-6)
+
+
+def test_pt145_old_format_cbar_modes(validation_dir) -> None:
+    """PT145 (MSC Nastran 2020, SOL 145): its ten CBARs give their orientation vector in the old format, the
+    flag F = 1 in OFFT's field (the vector, in GA's system: GGG), which the reader failed on before; the
+    cantilever stick model's 30 frequencies the f06 printed before residual augmentation within 1 %
+    (0.026 % seen at worst)."""
+    folder = validation_dir / "sol145_pt145_15deg_swept_wing_ke"
+    table = json.loads((folder / "expected.json").read_text())["results"]["real_eigenvalue_tables"][0]
+    reference = np.array([mode["cycles"] for mode in table["modes"]])
+    assert len(reference) == 30
+    modes = normal_modes(read_structure(folder / "pt145.bdf"), len(reference))
+    np.testing.assert_allclose(modes.frequencies_hz, reference, rtol=0.01)

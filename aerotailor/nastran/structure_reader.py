@@ -402,15 +402,6 @@ def _beam_section(prop, source: str) -> tuple:
     return (*values, i12, prop.mid_ref, centres)
 
 
-def _offset_vector(points: Points, node: int, vec, system: str, where: str) -> np.ndarray:
-    vec = np.zeros(3) if vec is None else np.asarray(vec, dtype=float)
-    if system == "G":
-        return points.cd_axes[node].T @ vec
-    if system == "B":
-        return vec
-    raise InputError(f"{where}: OFFT letter {system!r} is not supported (allowed: G, B)")
-
-
 def _mcid_normal_to_element(shells: Shells, points: Points) -> list[str]:
     """Shells whose MCID x axis is normal to them take the material x axis along G1-G2 (THETA = 0)
     instead; returned as a note naming them."""
@@ -424,57 +415,105 @@ def _mcid_normal_to_element(shells: Shells, points: Points) -> list[str]:
             "the x axis of their MCID system normal to them: their material x axis is G1-G2 (THETA = 0)"]
 
 
+BEAM_CARDS = ("CBAR", "CBEAM", "CROD", "CONROD")
+
+
+def _element_vectors(points: Points, nodes: np.ndarray, vectors: list, systems: list, cards: list, source: str,
+                     what: str) -> np.ndarray:
+    """Vectors (n, 3) in basic given in each element's system letter (OFFT: G the grid's displacement
+    system, B basic); blank vectors are zero."""
+    values = np.array([(0.0, 0.0, 0.0) if vec is None else vec for vec in vectors], dtype=float).reshape(-1, 3)
+    letters = np.array(systems)
+    bad = ~np.isin(letters, ("G", "B"))
+    if np.any(bad):
+        first = int(np.argmax(bad))
+        raise InputError(f"{source}: {cards[first].type} {cards[first].eid}: OFFT letter {letters[first]!r} for "
+                         f"{what} is not supported (allowed: G, B)")
+    in_grid = letters == "G"
+    values[in_grid] = np.einsum("nji,nj->ni", points.cd_axes[nodes[in_grid]], values[in_grid])
+    return values
+
+
 def _read_beams(model: BDF, elements: list, source: str, points: Points, pidx) -> Beams:
-    rows, sections = [], {}  # the constants of each property, computed once
-    for eid, elem in elements:
-        if elem.type not in ("CBAR", "CBEAM", "CROD", "CONROD"):
-            continue
-        where = f"{source}: {elem.type} {eid}"
-        nodes = pidx(list(elem.node_ids), f"{elem.type} {eid}")
-        if elem.type == "CONROD":
-            section = (elem.A, 0.0, 0.0, elem.j or 0.0, 0.0, 0.0, elem.nsm or 0.0, 0.0, elem.mid_ref, None)
-            pid = 0
-        else:
-            pid = elem.pid
-            if pid not in sections:
-                sections[pid] = _beam_section(elem.pid_ref, source)
-            section = sections[pid]
-        area, i1, i2, j, k1, k2, nsm, i12, mat, centres = section
-        if mat.type != "MAT1":
-            raise InputError(f"{where}: beam material {mat.mid} is a {mat.type}; beams take MAT1")
-        is_rod = elem.type in ("CROD", "CONROD")
-        v = np.array([0.0, 0.0, 1.0])
-        wa = wb = np.zeros(3)
-        if not is_rod:
-            offt = getattr(elem, "offt", "GGG") or "GGG"
-            if elem.g0 is not None:
-                v = points.xyz[pidx([elem.g0], where)[0]] - points.xyz[nodes[0]]
-            else:
-                v = _offset_vector(points, nodes[0], elem.x, offt[0], where)
-            wa = _offset_vector(points, nodes[0], elem.wa, offt[1], where)
-            wb = _offset_vector(points, nodes[1], elem.wb, offt[2], where)
-            if elem.type == "CBEAM" and (getattr(elem, "sa", 0) or getattr(elem, "sb", 0)):
-                raise InputError(f"{where}: warping scalar points SA/SB are not supported")
-        neutral, nonstructural_at, nonstructural_inertia = (
-            centres if elem.type == "CBEAM" else (np.zeros(2), np.zeros(2), 0.0))  # a CBAR ignores them
-        structural = (mat.rho or 0.0) * area
-        mass = structural + nsm
-        centre = (structural * neutral + nsm * nonstructural_at) / mass if mass > 0 else neutral
-        spread = (structural * np.sum((neutral - centre) ** 2) + nsm * np.sum((nonstructural_at - centre) ** 2)
-                  + nonstructural_inertia)
-        rows.append((eid, nodes, mat.e, mat.g, area, i1, i2, j, k1, k2, mass, v, wa, wb,
-                     is_rod, pid, mat.rho or 0.0, i12, neutral, centre, spread))
-    n = len(rows)
+    """CBAR, CBEAM, CROD and CONROD of ``elements`` as arrays; each property's constants once."""
+    cards = [elem for _, elem in elements if elem.type in BEAM_CARDS]
+    n = len(cards)
+    kinds = np.array([card.type for card in cards], dtype=object)
+    node_ids = np.array([list(card.node_ids) for card in cards], dtype=np.int64).reshape(n, 2)
+    try:
+        nodes = points.index(node_ids.ravel()).reshape(n, 2)
+    except KeyError:
+        for card in cards:  # name the first element with an unknown grid
+            pidx(list(card.node_ids), f"{card.type} {card.eid}")
+        raise
+    sections = {}
+    for card in cards:
+        if card.type != "CONROD" and card.pid not in sections:
+            sections[card.pid] = _beam_section(card.pid_ref, source)
+    rows = [(card.A, 0.0, 0.0, card.j or 0.0, 0.0, 0.0, card.nsm or 0.0, 0.0, card.mid_ref, None)
+            if card.type == "CONROD" else sections[card.pid] for card in cards]
+    for card, row in zip(cards, rows, strict=True):
+        if row[8].type != "MAT1":
+            raise InputError(f"{source}: {card.type} {card.eid}: beam material {row[8].mid} is a {row[8].type}; "
+                             "beams take MAT1")
+    warped = [card for card in cards if card.type == "CBEAM" and (getattr(card, "sa", 0) or getattr(card, "sb", 0))]
+    if warped:
+        raise InputError(f"{source}: CBEAM {warped[0].eid}: warping scalar points SA/SB are not supported")
+    is_rod = np.isin(kinds, ("CROD", "CONROD"))
+    bars = [i for i in range(n) if not is_rod[i]]
+    v = np.tile([0.0, 0.0, 1.0], (n, 1))
+    offset_a, offset_b = np.zeros((n, 3)), np.zeros((n, 3))
+    if bars:
+        bar_cards = [cards[i] for i in bars]
+        # OFFT, or the old format's flag F in its field (1: the vector, 2: G0; either in GA's system, GGG)
+        offt = [card.offt if isinstance(getattr(card, "offt", None), str) and card.offt else
+                "GGG" if getattr(card, "offt", None) in (None, 1, 2) else str(card.offt) for card in bar_cards]
+        ends = nodes[bars]
+        v[bars] = _element_vectors(points, ends[:, 0], [card.x for card in bar_cards], [o[0] for o in offt],
+                                   bar_cards, source, "the orientation vector")
+        with_g0 = [k for k, card in enumerate(bar_cards) if card.g0 is not None]
+        if with_g0:
+            g0 = np.array([bar_cards[k].g0 for k in with_g0], dtype=np.int64)
+            try:
+                g0_index = points.index(g0)
+            except KeyError:
+                for k in with_g0:
+                    pidx([bar_cards[k].g0], f"{bar_cards[k].type} {bar_cards[k].eid} G0")
+                raise
+            v[np.array(bars)[with_g0]] = points.xyz[g0_index] - points.xyz[ends[with_g0, 0]]
+        offset_a[bars] = _element_vectors(points, ends[:, 0], [card.wa for card in bar_cards], [o[1] for o in offt],
+                                          bar_cards, source, "WA")
+        offset_b[bars] = _element_vectors(points, ends[:, 1], [card.wb for card in bar_cards], [o[2] for o in offt],
+                                          bar_cards, source, "WB")
 
-    def col(k, dtype=float, shape=()):
-        return np.array([r[k] for r in rows], dtype=dtype).reshape((n, *shape))
+    def column(k):
+        return np.array([row[k] for row in rows], dtype=float).reshape(n)
 
-    return Beams(ids=col(0, np.int64), nodes=col(1, np.int64, (2,)), E=col(2), G=col(3), area=col(4), i1=col(5),
-                 i2=col(6), i12=col(17), j=col(7), k1=col(8), k2=col(9), mass_per_length=col(10), density=col(16),
-                 v=col(11, float, (3,)),
-                 offset_a=col(12, float, (3,)), offset_b=col(13, float, (3,)), is_rod=col(14, bool),
-                 property_ids=col(15, np.int64), neutral_axis=col(18, float, (2,)), mass_centre=col(19, float, (2,)),
-                 extra_torsional_inertia=col(20))
+    area, nsm = column(0), column(6)
+    material = [row[8] for row in rows]
+    density = np.array([mat.rho or 0.0 for mat in material], dtype=float).reshape(n)
+    # a CBEAM's neutral axis, nonstructural mass centre and inertia; a CBAR or rod ignores them
+    on_axis = (np.zeros(2), np.zeros(2), 0.0)
+    centres = [row[9] if kind == "CBEAM" and row[9] is not None else on_axis for kind, row in zip(kinds, rows,
+                                                                                                  strict=True)]
+    neutral = np.array([c[0] for c in centres], dtype=float).reshape(n, 2)
+    nonstructural_at = np.array([c[1] for c in centres], dtype=float).reshape(n, 2)
+    nonstructural_inertia = np.array([c[2] for c in centres], dtype=float).reshape(n)
+    structural = density * area
+    mass = structural + nsm
+    weight = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
+    centre = np.where((mass > 0)[:, None], (structural[:, None] * neutral + nsm[:, None] * nonstructural_at)
+                      * weight[:, None], neutral)
+    spread = (structural * np.sum((neutral - centre) ** 2, axis=1) + nsm * np.sum((nonstructural_at - centre) ** 2,
+                                                                                   axis=1) + nonstructural_inertia)
+    return Beams(ids=np.array([card.eid for card in cards], dtype=np.int64).reshape(n), nodes=nodes,
+                 E=np.array([mat.e for mat in material], dtype=float).reshape(n),
+                 G=np.array([mat.g for mat in material], dtype=float).reshape(n), area=area, i1=column(1),
+                 i2=column(2), i12=column(7), j=column(3), k1=column(4), k2=column(5), mass_per_length=mass,
+                 density=density, v=v, offset_a=offset_a, offset_b=offset_b, is_rod=is_rod,
+                 property_ids=np.array([0 if card.type == "CONROD" else card.pid for card in cards],
+                                       dtype=np.int64).reshape(n),
+                 neutral_axis=neutral, mass_centre=centre, extra_torsional_inertia=spread)
 
 
 def _scalar_dof_pair(card, dofs, where: str) -> list[int]:
