@@ -139,8 +139,8 @@ def _rectangles(kind: str, d: np.ndarray) -> list[Rectangle]:
     raise ValueError(f"section {kind}: not a section of rectangles")
 
 
-def _of_rectangles(rectangles: list[Rectangle]) -> tuple[float, float, float, float, float]:
-    """A, I1, I2, I12 about the centroid and Σ b t³/3 of a union of disjoint rectangles."""
+def _of_rectangles(rectangles: list[Rectangle]) -> tuple[float, float, float, float, float, np.ndarray]:
+    """A, I1, I2, I12 about the centroid, Σ b t³/3 and the centroid (y, z) of a union of disjoint rectangles."""
     y, z, dy, dz = (np.array(column, dtype=float) for column in zip(*rectangles, strict=True))
     area = dy * dz
     total = float(area.sum())
@@ -149,7 +149,7 @@ def _of_rectangles(rectangles: list[Rectangle]) -> tuple[float, float, float, fl
     i2 = float(np.sum(dy * dz**3 / 12 + area * (z - z0) ** 2))
     i12 = float(np.sum(area * (y - y0) * (z - z0)))
     thin = float(np.sum(np.maximum(dy, dz) * np.minimum(dy, dz) ** 3 / 3))
-    return total, i1, i2, i12, thin
+    return total, i1, i2, i12, thin, np.array([y0, z0])
 
 
 def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
@@ -194,12 +194,10 @@ def section_constants(kind: str, dims: Sequence[float]) -> SectionConstants:
                                             + 0.5 * height * corner * (0.5 * middle + corner / 3) ** 2)
         return SectionConstants(area, i1, i2, 0.0, area**4 / (4 * np.pi**2 * (i1 + i2)), 5 / 6, 5 / 6)
     rectangles = _rectangles(kind, d)
-    area, i1, i2, i12, thin = _of_rectangles(rectangles)
+    area, i1, i2, i12, thin, centroid = _of_rectangles(rectangles)
     if kind == "BAR":
         a, b = max(d), min(d)
         thin = a * b**3 * (1.0 / 3.0 - 0.21 * b / a * (1.0 - b**4 / (12.0 * a**4)))
-    y, z, dy, dz = (np.array(column) for column in zip(*rectangles, strict=True))
-    centroid = np.array([dy * dz @ y, dy * dz @ z]) / area
     return SectionConstants(area, i1, i2, i12, float(thin), *_shear_factors(kind, d, rectangles, area),
                             *(centroid - _shear_centre(kind, d, centroid)))
 
