@@ -205,6 +205,28 @@ def test_deck_splines_carry_rigid_motion_and_loads(tmp_path, method: str) -> Non
     assert grid_forces @ structure.points.xyz[:, 0] == pytest.approx(forces @ points[:, 0], abs=1e-10)
 
 
+def test_spline1_boxes_are_a_rectangle_of_the_panel(tmp_path) -> None:
+    """SPLINE1 BOX1-BOX2 covers the rectangle of the CAERO1's box array with the two at opposite corners, as
+    Nastran reads it (the BWB deck's f06 shows it, see aero_reader._spline_boxes), not the id range: on a
+    3-chordwise × 4-spanwise panel, BOX1 = 1002 (strip 1, box 2) and BOX2 = 1010 (strip 4, box 1) cover the
+    first two columns of every strip; a BOX2 outside the panel is an error naming it."""
+    from aerotailor import InputError
+    from aerotailor.nastran.aero_reader import read_lattice, read_splines
+    from aerotailor.nastran.structure_reader import load_bdf, read_structure
+
+    path = _spline_deck(tmp_path)
+    bdf = load_bdf(path)
+    lattice, _ = read_lattice(path, bdf)
+    structure = read_structure(path, bdf)
+    bdf.splines[3001].box1, bdf.splines[3001].box2 = 1002, 1010
+    g = read_splines(path, bdf, lattice, structure)[0]
+    loaded = set(lattice.box_ids[np.diff(g.indptr) > 0].tolist())
+    assert loaded - set(range(2001, 2013)) == {1001, 1002, 1004, 1005, 1007, 1008, 1010, 1011}
+    bdf.splines[3001].box2 = 1013
+    with pytest.raises(InputError, match=r"SPLINE1 3001: BOX2 = 1013 is not a box of CAERO1 1001 \(boxes 1001-1012\)"):
+        read_splines(path, bdf, lattice, structure)
+
+
 def test_unsupported_spline_method_is_named(tmp_path) -> None:
     """IPS, TPS and FPS are every method pyNastran reads; another (MSC's RIS) stops the read, naming the file
     and the value."""

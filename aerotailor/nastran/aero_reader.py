@@ -65,6 +65,30 @@ def _fractions(count: int, aefact, where: str) -> np.ndarray:
     return values
 
 
+def _spline_boxes(model: BDF, spline, where: str) -> np.ndarray:
+    """Box ids of a SPLINE1's or SPLINE2's BOX1-BOX2: the rectangle of its CAERO1's array of boxes (chordwise
+    by spanwise) that has BOX1 and BOX2 at opposite corners, as Nastran takes it, not every id between the
+    two (pyNastran's ``aero_element_ids``). Evidence: the BWB deck's SPLINE1 210001 names BOX1 = 210001 and
+    BOX2 = 210031 of an 8 × 4 panel; the structure of Simcenter's f06 receives 4 362.6 lbf less than its
+    boxes carry beyond the last box 210032, the forces of 210008, 210016 and 210024 (1 594.6 + 1 456.1 +
+    1 311.8) to the digit, at their centroid: the panel's whole trailing-edge column is left unsplined."""
+    caero = model.caeros.get(spline.caero)
+    if caero is None or caero.type != "CAERO1":
+        raise InputError(f"{where}: CAERO {spline.caero} is not a CAERO1 of the deck")
+    chord = len(_fractions(caero.nchord, caero.lchord_ref, where)) - 1
+    count = chord * (len(_fractions(caero.nspan, caero.lspan_ref, where)) - 1)
+    corners = []
+    for field, box in (("BOX1", spline.box1), ("BOX2", spline.box2)):
+        if not caero.eid <= box < caero.eid + count:
+            raise InputError(f"{where}: {field} = {box} is not a box of CAERO1 {caero.eid} (boxes {caero.eid}-"
+                             f"{caero.eid + count - 1})")
+        corners.append(divmod(box - caero.eid, chord))  # (spanwise strip, chordwise index)
+    (strip1, column1), (strip2, column2) = corners
+    strips = np.arange(min(strip1, strip2), max(strip1, strip2) + 1)
+    columns = np.arange(min(column1, column2), max(column1, column2) + 1)
+    return caero.eid + (strips[:, None] * chord + columns[None, :]).ravel()
+
+
 def read_lattice(path: str | Path, model: BDF | None = None) -> tuple[Lattice, AeroReference]:
     model = model or load_bdf(path)
     unsupported = sorted({c.type for c in model.caeros.values()} - SUPPORTED)
@@ -152,13 +176,13 @@ def symmetric_part(lattice: Lattice) -> Lattice:
 
 def read_splines(path: str | Path, model: BDF, lattice: Lattice, structure) -> tuple:
     """G_kg, D1_jg and D2_jg (n_boxes × n_dof, sparse; see :func:`aerotailor.aero.spline.box_matrices`) of
-    the deck's splines through their SET1 grids: SPLINE1 (boxes BOX1-BOX2 of a CAERO1) and SPLINE4 (boxes of
-    an AELIST) surface splines in the plane of their boxes (x along the chord, the normal of the boxes),
-    infinite plate (METH = IPS) or thin plate (TPS: the same r² ln r² kernel), or the finite plate of
-    NELEM × MELEM elements (FPS, :mod:`aerotailor.aero.finite_plate_spline`), DZ as their flexibility;
-    SPLINE2 beam splines (:mod:`aerotailor.aero.beam_spline`). USAGE = FORCE splines enter only G_kg (the
-    force transfer, G_kgᵀ), DISP only D1_jg and D2_jg (the normalwash), BOTH all. Boxes no spline covers
-    get zero rows."""
+    the deck's splines through their SET1 grids: SPLINE1 (boxes BOX1-BOX2 of a CAERO1, see
+    :func:`_spline_boxes`) and SPLINE4 (boxes of an AELIST) surface splines in the plane of their boxes (x
+    along the chord, the normal of the boxes), infinite plate (METH = IPS) or thin plate (TPS: the same
+    r² ln r² kernel), or the finite plate of NELEM × MELEM elements (FPS,
+    :mod:`aerotailor.aero.finite_plate_spline`), DZ as their flexibility; SPLINE2 beam splines
+    (:mod:`aerotailor.aero.beam_spline`). USAGE = FORCE splines enter only G_kg (the force transfer,
+    G_kgᵀ), DISP only D1_jg and D2_jg (the normalwash), BOTH all. Boxes no spline covers get zero rows."""
     from aerotailor.aero.beam_spline import BeamSpline
     from aerotailor.aero.finite_plate_spline import FinitePlateSpline
     from aerotailor.aero.gaf import force_points
@@ -177,8 +201,7 @@ def read_splines(path: str | Path, model: BDF, lattice: Lattice, structure) -> t
         if spline.type == "SPLINE4":
             wanted = np.asarray(model.aelists[spline.aelist].elements)
         else:
-            first, last = spline.box1, spline.box2
-            wanted = np.arange(first, last + 1)
+            wanted = _spline_boxes(model, spline, where)
         boxes = np.where(np.isin(lattice.box_ids, wanted))[0]
         if not len(boxes):
             raise InputError(f"{where}: names no box of the lattice")
