@@ -50,3 +50,20 @@ def test_missing_cards_named(t300_5208: Ply) -> None:
     model.add_mat2(7, 70e9, 20e9, 0.0, 70e9, 0.0, 25e9)
     with pytest.raises(InputError, match="material 7 is a MAT2; PCOMP plies must be MAT8 or MAT1"):
         laminate_from_pcomp(model, 5, source="wing.bdf")
+
+
+def test_blank_transverse_moduli(validation_dir, tmp_path) -> None:
+    """The BWB deck's carbon faces (MAT8 1: G1Z and G2Z blank) are plies without transverse moduli: its
+    PCOMP 20103, faces on a core of two 0.5 in MAT1 2 plies (G = 125 000 psi), gets the core's own
+    H = 5/6 G c; written back, the faces' moduli stay blank and H stays."""
+    model = read_bdf(str(validation_dir / "sol144_bwb_composite_pullup" / "bwb_saero_trim.bdf"), debug=None)
+    lam = laminate_from_pcomp(model, 20103, source="bwb")
+    assert [p.transverse_moduli for p in lam.plies].count(False) == 8
+    np.testing.assert_allclose(lam.transverse_shear, 5 / 6 * 125000.0 * 1.0 * np.eye(2), rtol=1e-12, atol=1e-6)
+    out = BDF(debug=None)
+    add_laminate_cards(out, lam, pid=1, first_mid=1)
+    path = tmp_path / "bwb_laminate.bdf"
+    out.write_bdf(str(path))
+    assert "1.+8" not in path.read_text() and "100000000." not in path.read_text()
+    back = laminate_from_pcomp(read_bdf(str(path), debug=None), 1, source=path.name)
+    np.testing.assert_allclose(back.transverse_shear, lam.transverse_shear, rtol=1e-7)

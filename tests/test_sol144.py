@@ -254,33 +254,23 @@ def test_aelink_of_a_fixed_surface_is_named(validation_dir, tmp_path) -> None:
 def test_bwb_against_nastran(validation_dir, tmp_path) -> None:
     """BWB (Simcenter Nastran; half model, 60 810 DOF of honeycomb-sandwich shells, 11 CAERO1, Mach 0.789,
     the TFLAP surface; solved on the Ritz basis of the spline DOFs). Asserted: the rigid unsplined
-    derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 (1e-6 seen) and
-    TFLAP's rigid hinge moments to 1e-5: lattice, Mach, symmetry, pitch rate and control surface as
-    Nastran's; the elastic (unrestrained) CZ and CMY of ANGLEA and PITCH within 2 % (+0.5, +0.2, +1.3,
-    +1.1 % seen); the trim's ANGLEA within 2 % (−0.7 %).
-    Not asserted, the open part of the issue: the trim's TFLAP, −0.394 against −0.454 (−13 %), for the
-    flap's own elastic derivatives are 13 % above Nastran's (CZ 0.404/0.357, CMY −3.90/−3.45). Cause, as
-    far as it was traced: the flap hangs on two RBE2s (123456) at single shell nodes (2055-10028,
-    2025-10016); under load its structure turns as one rigid body (ry 0.166 rad at every flap grid at
-    Nastran's trim values) about those two nodes, so its elastic rotation is the rotational compliance of a
-    shell node under a point moment, singular in the continuum and each element's own:
-    - Simcenter's elastic flap rotation, recovered from its f06 box pressures through our AIC at its own
-      trim (w = A_jj (Cp_f06 − Cp_rigid)): 0.2104 rad; ours at the same trim values 0.1654 (0.79 of it),
-      while the outboard wing panels' elastic washes (900000-1100000) come within +8, +4, +3 %.
-    - On the same structure under the same couple (±1000 lb at 10213/10004, SUPORT DOFs held), MYSTRAN
-      18.0's flap rotation is 0.52 of ours (0.0152 against 0.0290 rad), while under loads at the wing tip
-      (1564, 2352) the wing's bending rotations agree with MYSTRAN's within 0.1-3.5 %: the three codes
-      differ by 2.4x on the one quantity, not on the structure.
-    - Softening the transverse shear (which sets MITC4's nodal rotational stiffness here: K_s ℓ² ≈ 17 D)
-      of only the 24 shells at the four attachment nodes by 0.45 gives TFLAP −0.447 (−1.5 %) and moves
-      ANGLEA's and PITCH's elastic derivatives by +1.3 % (of all shells: TFLAP −0.454); no card reading
-      found gives it (MYSTRAN's PCOMP reading, a blank MAT8 G1Z as zero and κ Σ G t: TFLAP −0.443, −2.4 %).
-      Nor does MacNeal's residual bending flexibility (ℓ²/12 (D − B A⁻¹ B)⁻¹ added to the shear
-      flexibility; flap derivatives −0.4/−0.8 %, but HA145E's MSC frequencies −4.7 %, from +0.14 %).
-    Also open: the splined rigid derivatives, 2.3-3.2 % below the unsplined in Nastran, 0.5-0.7 % in ours
-    (the box 210032 that no spline covers); no spline DOF is SPC'd or AUTOSPC'd (ours 7114 AUTOSPC DOFs,
-    Nastran's count) and the a-set mass agrees (Nastran's inertial load over 2.5 g: 112 449, ours 112 451),
-    so where Nastran's splines lose the rest is not found."""
+    derivatives (the boxes' own forces) CZ and CMY of ANGLEA, PITCH and TFLAP to 1e-5 (1e-6 seen), the rigid
+    splined ones to 1e-6 (7e-8 seen: SPLINE1 210001's boxes as Nastran takes them, the rectangle between
+    BOX1 and BOX2, which leaves the panel's trailing-edge column unsplined, 2.3-3.2 % of each derivative;
+    see aero_reader._spline_boxes), TFLAP's rigid hinge moments to 1e-5, the elastic (unrestrained) CZ and
+    CMY of ANGLEA and PITCH within 2 % (−0.32, −0.41, −0.30, −0.35 % seen: the skins' carbon faces, MAT8
+    with G1Z and G2Z blank, take no part in the transverse shear, which is the core's own 5/6 G c; read as
+    a sandwich, G d²/c, the elastic increments of these derivatives were 25 % below Simcenter's), and the
+    trim's ANGLEA within 2 % (−0.04 %).
+    Not asserted, the open part of the issue: the trim's TFLAP, −0.4395 against −0.4541 (−3.2 %), for the
+    flap's own elastic derivatives are 2.1-2.2 % above Simcenter's and its elastic hinge moments −3.1,
+    −2.1, +2.4 % off. The flap hangs on two RBE2s (123456) at single shell nodes (2055-10028, 2025-10016)
+    and turns about them nearly as one rigid body, so its elastic rotation is the compliance of shell nodes
+    under a point moment, singular in the continuum and each element's own. Part of it is the shells'
+    drilling stiffness, which such a node engages (its ribs' normals lie along the hinge): our penalty is
+    about ten times what K6ROT = 100 gives by the formula quoted for Nastran's (1e-6 K6ROT G t |J|); at a
+    tenth of ours TFLAP is −2.35 % off, without any −1.7 %. Nastran's count of singular DOFs (7 114, ours
+    the same; 8 417 without a drilling stiffness) shows that Simcenter had one."""
     folder = validation_dir / "sol144_bwb_composite_pullup"
     assert main(["solve", str(folder / "bwb_saero_trim.bdf"), "--out", str(tmp_path)]) == 0
     trim = json.loads((tmp_path / "results.json").read_text())["trim"]
@@ -289,10 +279,13 @@ def test_bwb_against_nastran(validation_dir, tmp_path) -> None:
     ours = trim["details"]["1"]["derivatives"]
     table = _reference(folder, "expected.json")["results"]["stability_derivatives"][0]
     nastran = {(r["trim_variable"], r["coefficient"]): r["values"][0] for r in table["rows"]}
+    splined = {(r["trim_variable"], r["coefficient"]): r["values"][1] for r in table["rows"]}
     for variable in ("ANGLEA", "PITCH", "TFLAP"):
         for coefficient in ("CZ", "CMY"):
             assert ours[variable]["rigid_unsplined"][coefficient] == pytest.approx(nastran[(variable, coefficient)],
                                                                                    rel=1e-5), (variable, coefficient)
+            assert ours[variable]["rigid"][coefficient] == pytest.approx(splined[(variable, coefficient)],
+                                                                         rel=1e-6), (variable, coefficient)
     elastic = {(r["trim_variable"], r["coefficient"]): r["values"][3] for r in table["rows"]}
     for variable in ("ANGLEA", "PITCH"):
         for coefficient in ("CZ", "CMY"):

@@ -14,8 +14,10 @@ g_a(z) = ∫ from the bottom to z of E_a(ζ) (ζ − z_a) dζ, with E_x = Q̄₁
 E_y = Q̄₂₂, z_a the neutral surface of bending in a and D_a the bending stiffness about it; the
 complementary energy ½ ∫ τᵀ (Q̄ˢ)⁻¹ τ dz = ½ Qᵀ F Q gives H = F⁻¹. A homogeneous plate gets H = 5/6 G h;
 a sandwich gets about G_core d²/c from its core (d the faces' distance, c the core's thickness), where the
-sum κ Σ Q̄ˢₖ tₖ of the plies' moduli made it as stiff in shear as its faces (230 times too stiff for the
-BWB deck's honeycomb sandwich). Derivatives with respect to each listed ply thickness and angle are exact:
+sum κ Σ Q̄ˢₖ tₖ of the plies' moduli makes it as stiff in shear as its faces (FREEDLM's skins, MSC's f06
+agrees with the former). Plies without transverse moduli (a MAT8 with G1Z and G2Z blank) take no part in
+H, as the BWB deck's Simcenter f06 shows (see :func:`equilibrium_shear`): a sandwich of such faces on a core
+gets the core's own 5/6 G c. Derivatives with respect to each listed ply thickness and angle are exact:
 closed form for A, B, D, thickness and mass; complex step (exact to rounding) for H. The functions accept
 complex input so that they can be checked by complex step.
 """
@@ -100,6 +102,8 @@ class Stacking:
         self._invariants = np.array([p.invariants for p in full])  # (m, 5)
         self._g13 = np.array([p.G13 for p in full])
         self._g23 = np.array([p.G23 for p in full])
+        in_shear = np.array([p.transverse_moduli for p in full])
+        self._in_shear = in_shear if in_shear.any() else np.ones(len(full), bool)
         self._rho = np.array([p.rho for p in full])
         m = len(full)
         # ∂z_k/∂t_j for interfaces k = 0..m and full-stack plies j: ∂z0/∂t_j + [j < k]
@@ -188,7 +192,7 @@ class Stacking:
             A=np.einsum("nk,nkab->nab", h1, qbar),
             B=np.einsum("nk,nkab->nab", h2, qbar),
             D=np.einsum("nk,nkab->nab", h3, qbar),
-            transverse_shear=equilibrium_shear(qbar, qs, z),
+            transverse_shear=equilibrium_shear(qbar, qs, z, self._in_shear),
             thickness=t_full.sum(axis=1),
             mass_per_area=t_full @ self._rho + self.nsm,
         )
@@ -236,20 +240,29 @@ class Stacking:
         t_same = np.repeat(t_full, m, axis=0)
         a_same = np.repeat(a_full, m, axis=0)
         qbar, _, qs = self._ply_matrices(a_same * DEG)
-        by_t = equilibrium_shear(qbar, qs, self._interfaces(t_bumped)).imag
+        by_t = equilibrium_shear(qbar, qs, self._interfaces(t_bumped), self._in_shear).imag
         qbar, _, qs = self._ply_matrices(a_bumped * DEG)
-        by_angle = equilibrium_shear(qbar, qs, self._interfaces(t_same)).imag
+        by_angle = equilibrium_shear(qbar, qs, self._interfaces(t_same), self._in_shear).imag
         return by_t.reshape(n_zones, m, 2, 2) / step, by_angle.reshape(n_zones, m, 2, 2) / step
 
 
 GAUSS_POINTS, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(3)  # exact for the quartic g_a g_b in a ply
 
 
-def equilibrium_shear(qbar: np.ndarray, qs: np.ndarray, z: np.ndarray) -> np.ndarray:
+def equilibrium_shear(qbar: np.ndarray, qs: np.ndarray, z: np.ndarray, in_shear: np.ndarray | None = None
+                      ) -> np.ndarray:
     """Transverse shear stiffness H (N, 2, 2) of N stacks from the ply matrices Q̄ (N, m, 3, 3) and
     Q̄ˢ (N, m, 2, 2) and the interfaces z (N, m + 1): H = F⁻¹, F_ab = ∫ g_a g_b (Q̄ˢ)⁻¹_ab dz / (D_a D_b)
-    (see the module)."""
+    (see the module). Plies with ``in_shear`` (m,) False take no part: neither their bending stresses nor
+    their flexibility enter (Nastran's PCOMP with plies whose MAT8 leaves G1Z and G2Z blank, as the BWB
+    deck's Simcenter f06 shows: its honeycomb skins, carbon faces with blank moduli on a MAT1 core, get the
+    core's own 5/6 G c, not the sandwich's G d²/c, which left the elastic increments of its ANGLEA and PITCH
+    derivatives 25 % below Simcenter's; see tests/test_sol144.py)."""
     modulus = np.stack([qbar[..., 0, 0], qbar[..., 1, 1]], -1)  # E_a of each ply (N, m, 2)
+    compliance = np.linalg.inv(qs)
+    if in_shear is not None:
+        modulus = modulus * in_shear[None, :, None]
+        compliance = compliance * in_shear[None, :, None, None]
     bottom, top = z[:, :-1, None], z[:, 1:, None]
     s0 = np.sum(modulus * (top - bottom), axis=1)
     s1 = np.sum(modulus * (top**2 - bottom**2) / 2.0, axis=1)
@@ -265,7 +278,7 @@ def equilibrium_shear(qbar: np.ndarray, qs: np.ndarray, z: np.ndarray) -> np.nda
     lever = (0.5 * (top + bottom) + half * GAUSS_POINTS[None, None, :])[..., None] - neutral[:, None, None]
     g = below[:, :, None] + 0.5 * modulus[:, :, None] * (lever**2 - lever_bottom[:, :, None] ** 2)  # (N,m,3,2)
     tau = g / bending[:, None, None, :]
-    flexibility = np.einsum("nkqa,nkab,nkqb,q,nk->nab", tau, np.linalg.inv(qs), tau, GAUSS_WEIGHTS, half[..., 0])
+    flexibility = np.einsum("nkqa,nkab,nkqb,q,nk->nab", tau, compliance, tau, GAUSS_WEIGHTS, half[..., 0])
     return np.linalg.inv(flexibility)
 
 

@@ -7,11 +7,14 @@ from pyNastran.bdf.bdf import BDF
 from aerotailor.errors import InputError
 from aerotailor.materials import Laminate, Ply
 
+BLANK_SHEAR_MODULUS = 1e8  # pyNastran's MAT8 G1Z, G2Z for a blank field
+
 
 def ply_from_mat8(model: BDF, mid: int, source: str = "model") -> Ply:
     """A :class:`Ply` from MAT8 ``mid`` (or an isotropic MAT1).
 
-    pyNastran reads a blank G1Z/G2Z (Nastran: transverse shear rigid) as 1e8; that value is kept.
+    pyNastran reads a blank G1Z or G2Z as 1e8 (and writes 1e8 as blank); a MAT8 with both blank gives a ply
+    without transverse moduli (``Ply.transverse_moduli`` False), left out of the laminate's transverse shear.
     """
     material = model.materials.get(mid)
     if material is None:
@@ -28,6 +31,7 @@ def ply_from_mat8(model: BDF, mid: int, source: str = "model") -> Ply:
     return Ply(
         E1=material.e11, E2=material.e22, nu12=material.nu12, G12=material.g12,
         G13=material.g1z, G23=material.g2z, rho=material.rho, name=f"{source}: MAT8 {mid}", **strengths,
+        transverse_moduli=not (material.g1z == BLANK_SHEAR_MODULUS and material.g2z == BLANK_SHEAR_MODULUS),
     )
 
 
@@ -55,13 +59,15 @@ def laminate_from_pcomp(model: BDF, pid: int, source: str = "model") -> Laminate
 def add_laminate_cards(model: BDF, laminate: Laminate, pid: int, first_mid: int) -> dict[Ply, int]:
     """Add a PCOMP ``pid`` and one MAT8 per distinct ply material (ids from ``first_mid`` on) to ``model``.
 
-    Returns the material id given to each ply material.
+    Returns the material id given to each ply material. A ply without transverse moduli gets G1Z and G2Z
+    blank.
     """
     mids: dict[Ply, int] = {}
     for ply in laminate.plies:
         if ply not in mids:
             mid = first_mid + len(mids)
-            model.add_mat8(mid, ply.E1, ply.E2, ply.nu12, g12=ply.G12, g1z=ply.G13, g2z=ply.G23, rho=ply.rho,
+            g1z, g2z = (ply.G13, ply.G23) if ply.transverse_moduli else (BLANK_SHEAR_MODULUS, BLANK_SHEAR_MODULUS)
+            model.add_mat8(mid, ply.E1, ply.E2, ply.nu12, g12=ply.G12, g1z=g1z, g2z=g2z, rho=ply.rho,
                            Xt=ply.Xt or 0.0, Xc=ply.Xc or 0.0, Yt=ply.Yt or 0.0, Yc=ply.Yc or 0.0,
                            S=ply.S or 0.0)
             mids[ply] = mid
