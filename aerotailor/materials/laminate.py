@@ -102,6 +102,8 @@ class Stacking:
         self._invariants = np.array([p.invariants for p in full])  # (m, 5)
         self._g13 = np.array([p.G13 for p in full])
         self._g23 = np.array([p.G23 for p in full])
+        # the plies that enter the transverse shear; if none has moduli, all of them with the values they
+        # carry (pyNastran's 1e8 for blank fields: nearly rigid)
         in_shear = np.array([p.transverse_moduli for p in full])
         self._in_shear = in_shear if in_shear.any() else np.ones(len(full), bool)
         self._rho = np.array([p.rho for p in full])
