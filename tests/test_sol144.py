@@ -293,3 +293,39 @@ def test_bwb_against_nastran(validation_dir, tmp_path) -> None:
                                                                            rel=0.02), (variable, coefficient)
     # TFLAP's rigid hinge moments (ANGLEA, PITCH, TFLAP and the intercept); the elastic ones are the open part
     assert _check_hinge_moments(_hinge_tables(folder / "bwb_saero_trim.f06"), trim["details"], elastic=False) == 4
+
+
+def test_bwb_splines_carry_nastrans_box_forces_to_its_structure(validation_dir) -> None:
+    """Simcenter's own box forces at its trim (AEROF, 225 boxes), carried to the structure through our G_kgᵀ,
+    give the loads its STRUCTURAL monitor point integrated (CZ, CMX, CMY about the origin, the ELASTIC
+    REST. column) to its seven printed digits: 281 128 lbf where the boxes carry 286 679, the 5 551 lbf that
+    SPLINE1 210001 does not cover (the trailing-edge column of its panel, boxes 210008, 210016, 210024 and
+    210032; see aero_reader._spline_boxes) lost as in Nastran. The id range BOX1-BOX2 would lose 1 189."""
+    from aerotailor.nastran.aero_reader import read_lattice, read_splines
+    from aerotailor.nastran.structure_reader import load_bdf, read_structure
+
+    folder = validation_dir / "sol144_bwb_composite_pullup"
+    path = folder / "bwb_saero_trim.bdf"
+    text = (folder / "bwb_saero_trim.f06").read_text(errors="replace")
+    forces = {}
+    for block in text.split("AERODYNAMIC FORCES ON THE AERODYNAMIC ELEMENTS")[1:]:
+        for found in re.finditer(r"^\s+1\s+(\d+)\s+LS\s+(\S+)\s+(\S+)\s+(\S+)", block, re.M):
+            forces[int(found.group(1))] = float(found.group(4))  # T3
+    structural = text[text.index("S T R U C T U R A L   M O N I T O R   P O I N T   I N T E G R A T E D"):]
+    monitor = {name: float(re.search(rf"^\s+{name}\s+\S+\s+(\S+)", structural, re.M).group(1))
+               for name in ("CZ", "CMX", "CMY")}
+    bdf = load_bdf(path)
+    lattice, _ = read_lattice(path, bdf)
+    assert sorted(forces) == sorted(lattice.box_ids.tolist())
+    structure = read_structure(path, bdf, 1)
+    g_kg = read_splines(path, bdf, lattice, structure)[0]
+    box_forces = np.array([forces[int(b)] for b in lattice.box_ids])
+    points = structure.points
+    local = (g_kg.T @ box_forces)[points.dof_offset[:, None] + np.arange(3)]
+    grid_forces = np.einsum("gc,gci->gi", local, points.cd_axes)  # basic components
+    assert np.abs(grid_forces[:, :2]).max() < 1e-9 * np.abs(grid_forces[:, 2]).max()
+    fz, (x, y) = grid_forces[:, 2], points.xyz[:, :2].T
+    assert box_forces.sum() == pytest.approx(286679.44, rel=1e-7)
+    assert fz.sum() == pytest.approx(monitor["CZ"], rel=2e-6)
+    assert y @ fz == pytest.approx(monitor["CMX"], rel=2e-6)
+    assert -(x @ fz) == pytest.approx(monitor["CMY"], rel=2e-6)
