@@ -24,7 +24,7 @@ from aerotailor.nastran.glider_deck import glider_deck
 from aerotailor.nastran.structure_reader import read_structure
 from aerotailor.structure.assembly import assemble
 from aerotailor.structure.constraints import reduce
-from aerotailor.structure.glider_mesh import build_glider_mesh
+from aerotailor.structure.glider_mesh import GliderMesh, build_glider_mesh
 from aerotailor.structure.modes import solve_eigen
 
 # element counts of the benchmark's own densities, in the configuration's mesh-table keys
@@ -36,16 +36,28 @@ SIZES = {
 }
 
 
-def _against_mystran(deck: Path, folder: Path) -> dict:
-    """Wall times of ours (read, assembly, 32 modes) and of MYSTRAN on the deck with RBE2 spiders."""
+def glider_mesh(density: str) -> tuple[dict, GliderMesh]:
+    """The configuration (with the benchmark's densities) and the glider's mesh at ``density``."""
+    config = load_config()
+    config["mesh"] |= SIZES
+    return config, build_glider_mesh(config, density)
+
+
+def mystran_variant(deck: Path, path: Path) -> Path:
+    """``deck`` written to ``path`` with its spiders as RBE2s (for MYSTRAN 18) and 32 modes asked."""
     from pyNastran.bdf.bdf import read_bdf
 
     from aerotailor.nastran.deck_writer import write_deck
-    from aerotailor.nastran.mystran import rbe3_as_rbe2, run_mystran
+    from aerotailor.nastran.mystran import rbe3_as_rbe2
 
-    model = rbe3_as_rbe2(read_bdf(str(deck), debug=None))
-    variant = write_deck(model, folder / "variant" / "glider.bdf", n_modes=32)
-    del model
+    return write_deck(rbe3_as_rbe2(read_bdf(str(deck), debug=None)), path, n_modes=32)
+
+
+def _against_mystran(deck: Path, folder: Path) -> dict:
+    """Wall times of ours (read, assembly, 32 modes) and of MYSTRAN on the deck with RBE2 spiders."""
+    from aerotailor.nastran.mystran import run_mystran
+
+    variant = mystran_variant(deck, folder / "variant" / "glider.bdf")
     start = time.perf_counter()  # MYSTRAN first: at 843k DOF it needs some 16 GB of this machine's 24
     run_mystran(variant, folder / "mystran", timeout_s=7200)
     theirs = time.perf_counter() - start
@@ -91,9 +103,7 @@ def _steps(density: str, folder: Path) -> tuple[dict, Path]:
     """Wall times of mesh, deck, read, assembly and 32 modes, and the deck (the model is freed on return)."""
     times = {}
     start = time.perf_counter()
-    config = load_config()
-    config["mesh"] |= SIZES
-    mesh = build_glider_mesh(config, density)
+    config, mesh = glider_mesh(density)
     times["mesh_s"] = time.perf_counter() - start
     start = time.perf_counter()
     deck, cards = glider_deck(mesh, config, folder / "glider.bdf")

@@ -43,20 +43,13 @@ def write_plate(path: Path, target_dof: int) -> int:
 
 def write_glider(path: Path, density: str) -> int:
     """The G18 deck at ``density`` with 32 modes asked and RBE2 spiders; returns the DOF count."""
-    from bench_glider import SIZES
-    from pyNastran.bdf.bdf import read_bdf
+    from bench_glider import glider_mesh, mystran_variant
 
-    from aerotailor.geometry.config import load_config
-    from aerotailor.nastran.deck_writer import write_deck
     from aerotailor.nastran.glider_deck import glider_deck
-    from aerotailor.nastran.mystran import rbe3_as_rbe2
-    from aerotailor.structure.glider_mesh import build_glider_mesh
 
-    config = load_config()
-    config["mesh"] |= SIZES
-    mesh = build_glider_mesh(config, density)
+    config, mesh = glider_mesh(density)
     written, _ = glider_deck(mesh, config, path.with_name("glider_rbe3.bdf"))
-    write_deck(rbe3_as_rbe2(read_bdf(str(written), debug=None)), path, n_modes=32)
+    mystran_variant(written, path)
     return 6 * mesh.mesh.n_grids
 
 
