@@ -7,6 +7,7 @@ import pytest
 from fe_models import aluminium, new_deck, plate_grid, plate_quads, write
 
 from aerotailor.nastran.structure_reader import read_structure
+from aerotailor.structure.assembly import assemble
 from aerotailor.structure.modes import normal_modes
 
 E, RHO = 70e9, 2700.0
@@ -329,3 +330,21 @@ def test_pcomp_of_isotropic_plies_is_the_pshell(tmp_path) -> None:
     layered = _modes(plate(True), tmp_path / "pcomp.bdf", 5).frequencies_hz
     single = _modes(plate(False), tmp_path / "pshell.bdf", 5).frequencies_hz
     np.testing.assert_allclose(layered, single, rtol=1e-6)
+
+
+def test_shell_params_that_are_not_applied_are_named(tmp_path) -> None:
+    """PARAM K6ROT and SNORM change Nastran's shells (drilling stiffness, grid normals); ours keep their own
+    drilling penalty and flat-element normals, so a deck that sets them gets a note naming the values, and
+    the stiffness is the same as without them."""
+    deck = new_deck()
+    aluminium(deck)
+    deck.add_pshell(1, mid1=1, t=0.002, mid2=1, mid3=1)
+    ids = plate_grid(deck, 3, 2, 0.3, 0.2)
+    plate_quads(deck, ids, 1)
+    plain = read_structure(write(deck, tmp_path / "plain.bdf"))
+    deck.add_param("K6ROT", [100.0])
+    deck.add_param("SNORM", [20.0])
+    with_params = read_structure(write(deck, tmp_path / "params.bdf"))
+    assert "PARAM K6ROT = 100.0, SNORM = 20.0 not applied" in with_params.notes[-1]
+    assert not any("PARAM" in note for note in plain.notes)
+    assert abs(assemble(with_params)[0] - assemble(plain)[0]).max() == 0.0

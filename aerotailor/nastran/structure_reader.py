@@ -39,6 +39,7 @@ NOT_FOR_MODES = {
     "LOAD", "GRAV", "TEMP", "TEMPD", "PLOAD4", "PLOAD2", "PLOAD", "PLOTEL", "PLOTEL3", "PLOTEL4",
 }
 SHEAR_RIGID_FACTOR = 100.0  # PSHELL MID3 blank (Kirchhoff): transverse shear this many times 5/6 G t
+SHELL_PARAMS = ("K6ROT", "SNORM")  # Nastran's shell drilling stiffness and grid normals: not read
 
 
 def _cd_axes(model: BDF, cd: int, xyz: np.ndarray, where: str) -> np.ndarray:
@@ -278,6 +279,10 @@ def read_structure(path: str | Path, model: BDF | None = None, subcase: int | No
         else:
             n_modes, frange = method.nd, (method.f1, method.f2)
     notes = ([f"not used for normal modes: {', '.join(ignored)}"] if ignored else []) + mcid_notes
+    unapplied = [f"{name} = {params[name].values[0]}" for name in SHELL_PARAMS if name in params]
+    if unapplied:
+        notes.append(f"PARAM {', '.join(unapplied)} not applied: the shells have their own drilling penalty "
+                     "(shell.DRILL_FACTOR) and flat-element normals")
     return StructuralModel(
         points=points, shells=shells, beams=beams, masses=masses, springs=springs, rigid=rigid,
         spc_dofs=np.unique(np.array(spc, dtype=np.int64)), aset_dofs=aset, wtmass=wtmass, coupled_mass=coupled,
