@@ -122,7 +122,8 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
     SPLINE4 finite plate (FPS) and infinite plate splines, five AESURF of which two linked by AELINK,
     SUPORT1 on two grids (10593 23, 10608 1234), URDD1 free). Twelve shells have their MCID x axis normal
     to them (a note in results.json: their material axis is G1-G2; turning it by 90° changes the trim by
-    < 1e-6).
+    < 1e-6); its PARAM K6ROT = 1.0 is named as not applied (our drilling penalty at a thousandth, about
+    K6ROT = 1 by the formula quoted for Nastran's, moves ELEV_R by 0.03 % and RUDDER by 1e-6 rad).
     - Nastran's own trim table contradicts TRIM 1's AELINK cards read as its manual defines them,
       u_D = Σ C_i u_I: it prints ELEV_L = −ELEV_R and AILR_L = +AILR_R where the cards say ELEV_L = +1 ELEV_R
       and AILR_L = −1 AILR_R (both vendors; the ELEV hinge axes are the mirror images −y and +y, so what
@@ -163,7 +164,9 @@ def test_freedlm_against_nastran(validation_dir, tmp_path) -> None:
         values = written["subcases"][subcase]
         assert values["ELEV_L"] == pytest.approx(values["ELEV_R"], rel=1e-12)
         assert values["AILR_L"] == pytest.approx(-values["AILR_R"], rel=1e-12)
-    assert "12 shells (CQUAD4/CTRIA3 28031" in written["details"]["1"]["notes"][-1]
+    notes = written["details"]["1"]["notes"]
+    assert any("12 shells (CQUAD4/CTRIA3 28031" in note for note in notes)
+    assert any(note.startswith("PARAM K6ROT = 1.0 not applied") for note in notes)
 
     applied = tmp_path / "freedlm_as_applied.bdf"
     applied.write_text(_as_nastran_applied(deck.read_text()))
