@@ -314,9 +314,14 @@ def test_bwb_splines_carry_nastrans_box_forces_to_its_structure(validation_dir) 
     for block in text.split("AERODYNAMIC FORCES ON THE AERODYNAMIC ELEMENTS")[1:]:
         for found in re.finditer(r"^\s+1\s+(\d+)\s+LS\s+(\S+)\s+(\S+)\s+(\S+)", block, re.M):
             forces[int(found.group(1))] = float(found.group(4))  # T3
-    structural = text[text.index("S T R U C T U R A L   M O N I T O R   P O I N T   I N T E G R A T E D"):]
-    monitor = {name: float(re.search(rf"^\s+{name}\s+\S+\s+(\S+)", structural, re.M).group(1))
-               for name in ("CZ", "CMX", "CMY")}
+    def monitor(title: str) -> dict:
+        """CZ, CMX, CMY of the monitor point after ``title``, its second column (ELASTIC REST.)."""
+        block = text[text.index(title):]
+        return {name: float(re.search(rf"^\s+{name}\s+\S+\s+(\S+)", block, re.M).group(1))
+                for name in ("CZ", "CMX", "CMY")}
+
+    structural = monitor("S T R U C T U R A L   M O N I T O R   P O I N T   I N T E G R A T E D")
+    aerodynamic = monitor("A E R O D Y N A M I C   M O N I T O R   P O I N T   I N T E G R A T E D")
     bdf = load_bdf(path)
     lattice, _ = read_lattice(path, bdf)
     assert sorted(forces) == sorted(lattice.box_ids.tolist())
@@ -328,7 +333,7 @@ def test_bwb_splines_carry_nastrans_box_forces_to_its_structure(validation_dir) 
     grid_forces = np.einsum("gc,gci->gi", local, points.cd_axes)  # basic components
     assert np.abs(grid_forces[:, :2]).max() < 1e-9 * np.abs(grid_forces[:, 2]).max()
     fz, (x, y) = grid_forces[:, 2], points.xyz[:, :2].T
-    assert box_forces.sum() == pytest.approx(286679.44, rel=1e-7)
-    assert fz.sum() == pytest.approx(monitor["CZ"], rel=2e-6)
-    assert y @ fz == pytest.approx(monitor["CMX"], rel=2e-6)
-    assert -(x @ fz) == pytest.approx(monitor["CMY"], rel=2e-6)
+    assert box_forces.sum() == pytest.approx(aerodynamic["CZ"], rel=2e-6)  # the parse: every box's force
+    assert fz.sum() == pytest.approx(structural["CZ"], rel=2e-6)
+    assert y @ fz == pytest.approx(structural["CMX"], rel=2e-6)
+    assert -(x @ fz) == pytest.approx(structural["CMY"], rel=2e-6)
