@@ -24,10 +24,14 @@ each zone balanced, A16 = A26 = 0 (no extension-shear coupling).
 Load cases: each mass case's for its mass in the design's deck, as ``aerotailor check`` sets them (V_A and the gust
 load factors grow with the mass): the first pass for the G18 deck's masses, each further pass (at most
 ``--passes``) from the last optimum for the masses of its final.toml, until the two agree within
-``MASS_TOLERANCE``. The ultimate-load indices are kept ``INDEX_RESERVE`` below 1 for the coarse mesh's
-discretisation. The rounded design (plies up to whole cured plies, cores to whole millimetres, caps to 0.1 mm)
-loses the balance and moves the indices: its ply angles are re-optimised at its fixed plies and caps (the mass
-held; SLSQP's least step to the constraints) and final.toml takes them where they violate less. The control
+``MASS_TOLERANCE`` and final.toml's ultimate-load indices on the ``--check-mesh`` (medium) mesh, as
+``aerotailor check`` computes them, are all at most 1. The ultimate-load indices are kept ``INDEX_RESERVE`` below 1
+and each zone's index entries below that over its mesh factor: the largest ratio of a zone's index on the finer
+mesh to that on the study's, measured on each pass's final.toml (at least 1; the next pass is sized for it: a
+zeroth-order multi-fidelity correction, the study's mesh the low fidelity). The rounded design (plies up to whole
+cured plies, cores to whole millimetres, caps to 0.1 mm) loses the balance and moves the indices: its ply angles are
+re-optimised at its fixed plies and caps (the mass held; SLSQP's least step to the constraints) and final.toml
+takes them where they violate less. The control
 circuits of ``tailor_wing_zones.toml`` (the design's requirement on them) go into final.toml with the laminates.
 Not in the loop: the other mass cases' flutter, the twist between 150 km/h and V_D (``aerotailor check`` has
 them).
@@ -36,7 +40,8 @@ Writes results.json (``initial``, ``final`` with ``constraints`` {name: value, l
 active set), ``final.toml`` (a config override: the optimum's plies rounded up to whole cured plies, each core up to
 whole millimetres as a material of its own, the caps up to 0.1 mm; usable with ``--config``) and
 ``convergence.png`` (the passes one after the other); ``optimizer.passes`` each pass's load-case masses,
-final.toml's deck masses, optimum and iterations; after every iteration ``iterate.toml``, the last iterate's
+final.toml's deck masses, optimum, iterations and ``mesh_check`` (its indices on the finer mesh and the study's,
+the mesh factors used and after it); after every iteration ``iterate.toml``, the last iterate's
 override (as final.toml), for a run stopped before its end."""
 
 from __future__ import annotations
@@ -63,11 +68,15 @@ CORE_MODULUS = 1e9  # Pa: a ply material with E1 below this is a sandwich core (
 CORE_MM = (3.0, 15.0)  # a core's thickness bounds (mm): PVC foam sheet stock
 CAP_MM = (0.5, 25.0)  # the spar caps' thickness bounds (mm): one layer of carbon rovings; the spar's depth leaves room
 CAP_ROUND_MM = 0.1  # final.toml rounds the caps' thickness up to this
-INDEX_RESERVE = 0.02  # the ultimate-load indices (strength, buckling, caps, sandwich) kept this far below 1 on the
-# coarse mesh: the root region's strength index moves up to 1.5 % from the coarse to the medium mesh (§18.2)
+INDEX_RESERVE = 0.02  # the ultimate-load indices (strength, buckling, caps, sandwich) kept this far below 1 (the
+# rounding's and the repair's room), beside the mesh factors
 INDEX_LIMIT = 1.0 / (1.0 + INDEX_RESERVE)  # the index bound: a margin 1/index − 1 of at least INDEX_RESERVE
 MASS_TOLERANCE = 0.5  # kg: final.toml's deck masses and those its load cases were set for agree within this
-MAX_PASSES = 3  # default --passes: optimisations, each from the last optimum for its final.toml's masses
+MAX_PASSES = 4  # default --passes: optimisations, each from the last optimum for its final.toml's masses and the
+# mesh factors of its final.toml
+CHECK_MESH = "medium"  # default --check-mesh: the mesh on which each pass's final.toml's indices are checked
+MESH_CHECKS = {"strength": "strength", "buckling": "buckling", "wrinkling": "wrinkling", "core_shear": "core_shear",
+               "spar_cap": "strength"}  # each study check's rows in `aerotailor check` (the caps: zone spar_cap)
 ACTIVE = 1e-3  # a constraint is active within this fraction of its limit's scale
 TOLERANCE = 1e-4  # SLSQP's: the scaled objective's change between iterates (1 g of wing mass at ref 10 kg) and the
 # scaled constraints' violation
@@ -130,8 +139,10 @@ def _balance_entries(stacking) -> list[int]:
 
 
 def _constraints(problem, data, n_level: int, limits, elevator: tuple[float, float], balanced: bool,
-                 manoeuvres: list[int], stability: bool, effectiveness: bool, skip: set[str]) -> dict:
-    """Each constraint's worst value, its limit and whether it is active (its value within ACTIVE of the limit)."""
+                 manoeuvres: list[int], stability: bool, effectiveness: bool, skip: set[str],
+                 mesh_scale: dict[str, np.ndarray]) -> dict:
+    """Each constraint's worst value, its limit and whether it is active (its value within ACTIVE of the limit);
+    the indices times their mesh factors ``mesh_scale`` (:func:`entry_factors`)."""
     out = {}
 
     def entry(name: str, value: float, limit: float, scale: float) -> None:
@@ -139,7 +150,7 @@ def _constraints(problem, data, n_level: int, limits, elevator: tuple[float, flo
 
     for name, path in CHECKS.items():
         if name not in skip:
-            entry(name, problem.get_val(path).max(), INDEX_LIMIT, 1.0)
+            entry(name, (mesh_scale[name] * problem.get_val(path).ravel()).max(), INDEX_LIMIT, 1.0)
     tip = np.concatenate([problem.get_val(f"g.{path}.tip_deflection", units="mm")[n_level:]
                           for path in _deformations(data)])
     entry("tip_deflection_mm", np.abs(tip).max(), limits.tip_deflection_mm, limits.tip_deflection_mm)
@@ -173,6 +184,46 @@ def _design(problem, data) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarr
     return ([problem.get_val(f"g.zone{z}.ply_thickness", units="m")[0].copy() for z in range(len(data.zone_names))],
             [problem.get_val(f"g.zone{z}.ply_angle", units="deg")[0].copy() for z in range(len(data.zone_names))],
             problem.get_val("g.caps.thickness", units="m").copy())
+
+
+def entry_factors(data, factors: dict[str, float]) -> dict[str, np.ndarray]:
+    """Per study check (CHECKS) the mesh factor of each of its entries (checked point-major, as the group gathers
+    them): ``factors`` {"check/zone": factor} (:func:`mesh_factors`; 1 where absent)."""
+    n_points = len(data.checks.points) + sum(len(case.checks.points) for case in data.mass_cases
+                                             if case.checks is not None)
+    zones = {"strength": list(data.zone_names),
+             "buckling": [data.zone_names[z] for z in data.checks.panel_zones],
+             "wrinkling": [data.zone_names[z] for z in data.checks.sandwich_zones],
+             "core_shear": [data.zone_names[z] for z in data.checks.sandwich_zones],
+             "spar_cap": ["spar_cap"]}
+    return {name: np.tile([factors.get(f"{MESH_CHECKS[name]}/{zone}", 1.0) for zone in names], n_points)
+            for name, names in zones.items()}
+
+
+def mesh_indices(config_path: Path, mesh: str, out: Path) -> dict[str, float]:
+    """``aerotailor check``'s ultimate-load indices of ``config_path``'s glider on ``mesh`` ({"check/zone": the
+    zone's largest over every mass case's limit load cases}: strength, buckling, wrinkling, core shear; the spar
+    caps as "strength/spar_cap"), its load cases alone (no flutter)."""
+    from aerotailor.glider.check import load_margins
+    from aerotailor.glider.mesh import build_glider_mesh
+    from aerotailor.glider.stability import CLEARANCE_FACTOR
+
+    config = load_config(config_path)
+    names = [case.name for case in config.mass_cases]
+    loads = load_margins(config, mesh, out, names, build_glider_mesh(config, mesh),
+                         CLEARANCE_FACTOR * config.envelope.vd_kmh)
+    return {f"{m.check}/{m.zone}": float(m.value) for m in loads.margins
+            if m.check in set(MESH_CHECKS.values()) and m.unit == "index"}
+
+
+def mesh_factors(coarse: dict[str, float], fine: dict[str, float], factors: dict[str, float]) -> dict[str, float]:
+    """The mesh factors of each check and zone: the finer mesh's index over the study mesh's (at least 1: the
+    study's indices are not relaxed where the finer mesh gives less), the largest of ``factors``' and these."""
+    out = dict(factors)
+    for key, value in fine.items():
+        if key in coarse and coarse[key] > 0 and np.isfinite(value) and np.isfinite(coarse[key]):
+            out[key] = max(out.get(key, 1.0), value / coarse[key])
+    return out
 
 
 def _deformations(data) -> list[str]:
@@ -266,9 +317,11 @@ class Pass:
 
 
 def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
-              start: tuple | None, angles_only: bool = False, baseline: bool = False) -> Pass:
+              start: tuple | None, factors: dict[str, float], angles_only: bool = False,
+              baseline: bool = False) -> Pass:
     """SLSQP on the sizing model whose limit load cases are set for ``masses`` (kg per mass case), from the G18's
-    laminates or from ``start`` (thicknesses, angles, caps of an earlier pass); iterate.toml after each iteration.
+    laminates or from ``start`` (thicknesses, angles, caps of an earlier pass), each index entry bounded by
+    INDEX_LIMIT over its mesh factor (``factors``: :func:`mesh_factors`); iterate.toml after each iteration.
     ``angles_only``: the ply angles alone designed, the thicknesses and caps held at ``start``'s (the mass fixed:
     SLSQP then takes the least step to the constraints, the repair of a rounded design); ``baseline``: the state at
     the G18's laminates analysed first (``initial``; otherwise None)."""
@@ -304,9 +357,10 @@ def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
                              units="m")
         designed["g.caps.thickness"] = None
     model.add_objective("g.mass.structural_mass", ref=10.0, units="kg")
+    scale = entry_factors(data, factors)
     for name, path in CHECKS.items():
         if name not in skip:
-            model.add_constraint(path, upper=INDEX_LIMIT)
+            model.add_constraint(path, upper=INDEX_LIMIT / scale[name])
     for path, case in zip(_deformations(data), [None, *data.mass_cases], strict=True):
         n_points = len(names) if case is None else len(case.flights)
         if n_points > n_level:  # a case with limit load cases
@@ -346,7 +400,7 @@ def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
     problem.driver.recording_options["record_inputs"] = False
     problem.setup()  # mode "auto": reverse when the constraints' entries are fewer than the design variables'
     state = (problem, data, n_level, limits, tuple(envelope.elevator_deg), config.wing.skin_balanced, manoeuvres,
-             "stability" not in skip, "effectiveness" not in skip, skip)
+             "stability" not in skip, "effectiveness" not in skip, skip, scale)
     initial = started = None
     if baseline:
         problem.run_model()
@@ -402,8 +456,9 @@ def _violation(state: dict) -> float:
     return max((c["value"] - c["limit"]) / max(abs(c["limit"]), 1.0) for c in state["constraints"].values())
 
 
-def _earlier(path: Path) -> tuple[tuple, dict[str, float]]:
-    """An earlier run's continuous optimum (thicknesses, angles, caps) and its last pass's final.toml masses."""
+def _earlier(path: Path) -> tuple[tuple, dict[str, float], dict[str, float]]:
+    """An earlier run's continuous optimum (thicknesses, angles, caps), its last pass's final.toml masses and the
+    mesh factors it found."""
     try:
         earlier = json.loads(path.read_text())
         design, zones = earlier["design"], earlier["zones"]
@@ -414,8 +469,9 @@ def _earlier(path: Path) -> tuple[tuple, dict[str, float]]:
     except (OSError, ValueError, KeyError, IndexError) as exc:
         raise InputError(f"{path}: not a tailor_wing results.json with design and optimizer ({exc})") from exc
     if passes:
-        return start, dict(passes[-1]["final_toml_masses_kg"])
-    return start, deck_masses(path.parent / "final.toml", path.parent / "final_toml" / "masses")  # a one-pass run
+        return (start, dict(passes[-1]["final_toml_masses_kg"]),
+                dict(passes[-1].get("mesh_check", {}).get("factors_after", {})))
+    return start, deck_masses(path.parent / "final.toml", path.parent / "final_toml" / "masses"), {}  # one pass
 
 
 def main() -> None:
@@ -431,20 +487,24 @@ def main() -> None:
     parser.add_argument("--passes", type=int, default=MAX_PASSES, help="at most this many optimisations, each for "
                         "the load cases of the last one's final.toml masses")
     parser.add_argument("--start", type=Path, help="an earlier run's results.json: start from its optimum with its "
-                        "last pass's load-case masses")
+                        "last pass's load-case masses and mesh factors")
+    parser.add_argument("--check-mesh", default=CHECK_MESH, choices=("medium", "none"),
+                        help="check each pass's final.toml's ultimate-load indices on this mesh too and size the "
+                        "next pass for the difference (none: the study's mesh alone)")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     clock = time.perf_counter()
     skip = set(args.without)
     config = load_config(ZONES_TOML)
     if args.start is None:
-        start, masses = None, deck_masses(ZONES_TOML, args.out / "structure" / "masses", args.mesh)
+        start, masses, factors = None, deck_masses(ZONES_TOML, args.out / "structure" / "masses", args.mesh), {}
     else:
-        start, masses = _earlier(args.start)
+        start, masses, factors = _earlier(args.start)
+    check_mesh = None if args.check_mesh == "none" or args.check_mesh == args.mesh else args.check_mesh
     passes, runs, baseline = [], [], None
     for number in range(1, max(args.passes, 1) + 1):
         run = _optimise(args, config, skip, masses, args.out / ("structure" if number == 1 else f"pass{number}"),
-                        start, baseline=baseline is None)
+                        start, factors, baseline=baseline is None)
         baseline = run.initial if baseline is None else baseline  # the G18's laminates: every pass builds on them
         problem, data = run.problem, run.data
         thickness, angle, caps = _design(problem, data)
@@ -459,15 +519,28 @@ def main() -> None:
         passes.append({"load_case_masses_kg": masses, "final_toml_masses_kg": rounded_masses,
                        "objective_kg": run.final["objective"], "iterations": _iterations(problem),
                        "message": str((problem.driver._scipy_optimize_result or {}).get("message", ""))})
-        start = (thickness, angle, caps)
-        if max(abs(rounded_masses[k] - masses[k]) for k in masses) <= MASS_TOLERANCE or run.failure is not None:
+        start, used = (thickness, angle, caps), factors
+        cleared = True
+        if check_mesh is not None:  # final.toml's indices on both meshes: the next pass sized for their ratio
+            checked = args.out / "final_toml" / "mesh_check"
+            coarse = mesh_indices(args.out / "final.toml", args.mesh, checked / args.mesh)
+            fine = mesh_indices(args.out / "final.toml", check_mesh, checked / check_mesh)
+            cleared = all(value <= 1.0 for value in fine.values())
+            factors = mesh_factors(coarse, fine, factors)
+            passes[-1]["mesh_check"] = {"mesh": check_mesh, "cleared": cleared, "indices": fine,
+                                        "study_mesh_indices": coarse, "factors_used": used,
+                                        "factors_after": factors}
+            print(f"pass {number}: final.toml on the {check_mesh} mesh: largest index {max(fine.values()):.4f} "
+                  f"({max(fine, key=fine.get)}), {'cleared' if cleared else 'not cleared'}", flush=True)
+        converged = max(abs(rounded_masses[k] - masses[k]) for k in masses) <= MASS_TOLERANCE and cleared
+        if converged or run.failure is not None:
             break
         masses = rounded_masses
     # the rounded design's angles repaired at its fixed plies and caps (the rounding breaks the balance and moves
     # the indices: docs/validation.md §17.3), for final.toml's load cases; kept if it violates less
     try:
         repair = _optimise(args, config, skip, rounded_masses, args.out / "repair", (rounded, angle, rounded_caps),
-                           angles_only=True)
+                           used, angles_only=True)
     except Exception as exc:  # noqa: BLE001 - recorded; final.toml stays the rounded optimum
         repaired = {"used": False, "failure": f"{type(exc).__name__}: {exc}"}
     else:
@@ -516,7 +589,7 @@ def main() -> None:
               "limits": {"tip_deflection_mm": limits.tip_deflection_mm, "twist86_deg": limits.twist86_deg,
                          "elevator_deg": list(envelope.elevator_deg),
                          "roll_rate_ratio_min": limits.roll_rate_ratio_min, "core_mm": list(CORE_MM),
-                         "cap_mm": list(CAP_MM), "index_reserve": INDEX_RESERVE},
+                         "cap_mm": list(CAP_MM), "index_reserve": INDEX_RESERVE, "mesh_factors": used},
               "flight_points": [{"name": n, "speed_kmh": f.speed_kmh, "nz": f.n_z} for n, f in
                                 zip(names, data.flights, strict=True)],
               "checked_points": list(data.checks.points), "ultimate_factor": data.checks.ultimate,

@@ -101,6 +101,36 @@ def test_final_toml_of_the_baseline_is_the_g18(tmp_path) -> None:
                                                                        ply_thickness=8e-3)
 
 
+def test_mesh_factors_bound_each_zone_by_the_finer_mesh() -> None:
+    """A zone's factor is the finer mesh's index over the study mesh's (1.06 / 0.92 for a lower skin), at least 1 and
+    at least the earlier factor; each entry of the study's gathered indices (checked point-major, as TailoringGroup
+    muxes them: strength point c zone z at c n_zones + z) takes its zone's factor, the caps' "strength/spar_cap"."""
+    from types import SimpleNamespace
+
+    sys.path.insert(0, str(STUDIES))
+    from tailor_wing import entry_factors, mesh_factors
+
+    coarse = {"strength/wing_skin_lower_2": 0.92, "buckling/wing_skin_upper_1": 0.98, "strength/spar_cap": 0.95,
+              "strength/wing_web": 0.99}
+    fine = {"strength/wing_skin_lower_2": 1.06, "buckling/wing_skin_upper_1": 0.97, "strength/spar_cap": 0.969,
+            "strength/wing_web": 1.0098}
+    factors = mesh_factors(coarse, fine, {"strength/wing_web": 1.05})
+    assert factors["strength/wing_skin_lower_2"] == pytest.approx(1.06 / 0.92, rel=1e-12)
+    assert factors["buckling/wing_skin_upper_1"] == 1.0  # not relaxed where the finer mesh gives less
+    assert factors["strength/spar_cap"] == pytest.approx(1.02, rel=1e-12)
+    assert factors["strength/wing_web"] == 1.05  # the earlier factor, larger than 1.0098 / 0.99
+    zones = ("wing_skin_upper_1", "wing_skin_lower_2", "wing_web")
+    data = SimpleNamespace(zone_names=zones, checks=SimpleNamespace(points=(2, 3), panel_zones=(0, 1),
+                                                                     sandwich_zones=(1,)),
+                           mass_cases=[SimpleNamespace(checks=SimpleNamespace(points=(2,))),
+                                       SimpleNamespace(checks=None)])
+    scale = entry_factors(data, factors)
+    np.testing.assert_array_equal(scale["strength"], np.tile([1.0, 1.06 / 0.92, 1.05], 3))
+    np.testing.assert_array_equal(scale["buckling"], np.tile([1.0, 1.0], 3))
+    np.testing.assert_array_equal(scale["wrinkling"], np.ones(3))
+    np.testing.assert_allclose(scale["spar_cap"], np.full(3, 1.02), rtol=1e-12)
+
+
 def _load_text(folder: Path, text: str):
     from aerotailor.glider.config import load_config
 
@@ -115,7 +145,8 @@ def test_tailor_wing_default(tmp_path) -> None:
     active), and final.toml, the optimum rounded up to whole cured plies, which ``aerotailor trim --config``
     re-analyses to the study's own numbers for it (tip deflection and twist at 150 km/h n_z 1, the elastic trim;
     results.json ``final_toml``); the last pass's load cases for final.toml's own deck masses (within the study's
-    0.5 kg); and ``aerotailor check --config final.toml``, every margin re-analysed by the command, clears it."""
+    0.5 kg); and ``aerotailor check --config final.toml``, every margin re-analysed by the command, clears it on the
+    coarse and the medium mesh."""
     _run("tailor_wing.py", "--out", str(tmp_path), timeout=4 * 3600)
     data = json.loads((tmp_path / "results.json").read_text())
     for state in ("initial", "final", "final_toml"):
@@ -130,9 +161,12 @@ def test_tailor_wing_default(tmp_path) -> None:
     assert max(abs(last["final_toml_masses_kg"][k] - m) for k, m in last["load_case_masses_kg"].items()) <= 0.5
     from aerotailor.cli import main
 
-    assert main(["check", "--config", str(tmp_path / "final.toml"), "--out", str(tmp_path / "check")]) == 0
-    check = json.loads((tmp_path / "check" / "results.json").read_text())
-    assert check["cleared"], {name: row["margin"] for name, row in check["margins"].items() if row["margin"] < 0}
+    for mesh in ("coarse", "medium"):
+        assert main(["check", "--config", str(tmp_path / "final.toml"), "--mesh", mesh, "--out",
+                     str(tmp_path / f"check_{mesh}")]) == 0
+        check = json.loads((tmp_path / f"check_{mesh}" / "results.json").read_text())
+        assert check["cleared"], (mesh, {name: row["margin"] for name, row in check["margins"].items()
+                                         if row["margin"] < 0})
 
 
 def test_n2_writes_html(tmp_path) -> None:
