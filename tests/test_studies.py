@@ -49,8 +49,8 @@ def _trim_rows(config: Path | None, out: Path) -> list[dict]:
 
 def test_final_toml_of_the_baseline_is_the_g18(tmp_path) -> None:
     """The study's final.toml writer on the baseline design (every ply one cured ply at its angle, the config's
-    caps, no mass change): the override the ``trim`` command takes with --config trims as the default G18 (the same
-    laminates on the twelve zones, the same caps and wing mass), a ply 1.3 cured plies thick becomes two plies of
+    caps, no mass change): the override the ``trim`` command takes with --config trims as the study's zones config
+    (the G18's laminates on the twelve zones, the same caps, wing mass and control surfaces), a ply 1.3 cured plies thick becomes two plies of
     its material, a 7.3 mm foam core one ply of an 8 mm material with the foam's properties, a cap 7.23 mm thick
     7.3 mm, and 3 kg more laminate and caps 1.5 kg more configured mass per wing."""
     sys.path.insert(0, str(STUDIES))
@@ -74,8 +74,9 @@ def test_final_toml_of_the_baseline_is_the_g18(tmp_path) -> None:
     assert tailored.laminates[tailored.zones["wing_skin_upper_1"]] == laminates[0]
     assert tailored.wing.spar_cap_thickness_m == config.wing.spar_cap_thickness_m
     assert tailored.component_mass_kg == config.component_mass_kg
-    for default, final in zip(_trim_rows(None, tmp_path / "default"), _trim_rows(tmp_path / "final.toml",
-                                                                                 tmp_path / "final"), strict=True):
+    for default, final in zip(_trim_rows(ZONES_TOML, tmp_path / "default"), _trim_rows(tmp_path / "final.toml",
+                                                                                       tmp_path / "final"),
+                              strict=True):
         for key in ("alpha_deg", "elevator_deg", "tip_deflection_mm", "twist86_deg"):
             assert float(final[key]) == pytest.approx(float(default[key]), rel=1e-9, abs=1e-9), key
     thicker = [t.copy() for t in thickness]
