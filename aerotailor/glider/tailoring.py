@@ -228,12 +228,23 @@ def flight_terms(steady: SteadyTerms, normalwash: np.ndarray, loading: np.ndarra
                  chord: float, progress: bool = False) -> tuple[FlightTerms, np.ndarray]:
     """The flight points' :class:`~aerotailor.aeroelastic.direct_trim.FlightTerms` (D_s ``normalwash``, G_A =
     diag(A) G_s ``loading``) and their rigid root bending per q∞ (n_points, 4), an AIC per Mach number."""
-    machs = list(dict.fromkeys(flight.mach for flight in flights))  # A_jj once per Mach number
+    points = {}  # A_jj once per Mach number: its flight points
+    for p, flight in enumerate(flights):
+        points.setdefault(flight.mach, []).append(p)
+    n_b = len(steady.inputs)
+    influence = np.empty((len(flights), n_b, n_b))  # each Mach number's A_jj⁻¹ written in place as it comes
+
+    def at(mach: float) -> tuple[np.ndarray, ...]:
+        first, *others = points[mach]
+        influence[first], *rest = steady.at(mach)
+        influence[others] = influence[first]
+        return tuple(rest)
+
     # matrices of a few hundred rows: one BLAS thread per Mach number, as many at once as there are cores
     with threadpool_limits(limits=1, user_api="blas"), ThreadPoolExecutor(cores()) as pool:
-        per_mach = dict(zip(machs, tqdm(pool.map(steady.at, machs), total=len(machs), desc="aerodynamics",
-                                        unit="Mach", disable=not progress), strict=True))
-    influence, pressures, balances, lift_r, moment_r, bending_r = (
+        per_mach = dict(zip(points, tqdm(pool.map(at, points), total=len(points), desc="aerodynamics",
+                                         unit="Mach", disable=not progress), strict=True))
+    pressures, balances, lift_r, moment_r, bending_r = (
         np.array(column) for column in zip(*(per_mach[flight.mach] for flight in flights), strict=True))
     return (FlightTerms(influence, pressures, balances, lift_r, moment_r, normalwash, loading, list(flights), chord),
             bending_r)
