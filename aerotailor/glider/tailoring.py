@@ -31,6 +31,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -42,27 +43,15 @@ from aerotailor.aero.gaf import aerodynamic_work_matrix, force_points, oscillato
 from aerotailor.aero.spline import spline_dofs
 from aerotailor.aero.vlm import aic, aic_inverse
 from aerotailor.aeroelastic.direct_trim import DirectTrim, FlightTerms
-from aerotailor.aeroelastic.effectiveness import RollDesign
 from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_DENSITY, FlightCondition
 from aerotailor.aeroelastic.flutter_sensitivity import KS_WEIGHT
 from aerotailor.errors import InputError
-from aerotailor.glider.allowables import (
-    CoreAllowables,
-    bar_strain_allowables,
-    core_allowables,
-    ply_allowables,
-    sandwich_core,
-)
 from aerotailor.glider.config import skin_zones
 from aerotailor.glider.deck import design_zone_laminates, mirror_of_pcomp
-from aerotailor.glider.design_loads import ULTIMATE_FACTOR
-from aerotailor.glider.effectiveness import roll_design
 from aerotailor.glider.lattice import glider_lattice, glider_reference
 from aerotailor.glider.lifting_surface import wing_planform
 from aerotailor.glider.model import Glider, build_glider
 from aerotailor.glider.normalwash import trim_inputs
-from aerotailor.glider.sandwich_skins import shear_strain_matrix
-from aerotailor.glider.skin_panels import shell_zones_and_parts, spar_caps, wing_skin_panels
 from aerotailor.glider.splines import glider_splines
 from aerotailor.glider.stability import CLEARANCE_FACTOR, G_MODAL, K_VALUES, default_speeds_kmh, mach_of
 from aerotailor.glider.trim_model import (
@@ -72,16 +61,18 @@ from aerotailor.glider.trim_model import (
     twist_rows,
 )
 from aerotailor.materials import Stacking
-from aerotailor.materials.failure import PlyAllowables
 from aerotailor.structure.assembly import mass_matrix, shell_subset, stiffness_matrix
-from aerotailor.structure.bar_strain import bar_strain_matrix
 from aerotailor.structure.constraints import congruence
 from aerotailor.structure.design_modes import ZonedModes
 from aerotailor.structure.mass_properties import mass_properties
 from aerotailor.structure.model import StructuralModel
-from aerotailor.structure.ply_strain import shell_strain_matrix
 from aerotailor.structure.row_threads import cores
 from aerotailor.structure.shell import shell_areas
+
+if TYPE_CHECKING:
+    from aerotailor.aeroelastic.effectiveness import RollDesign
+    from aerotailor.glider.allowables import CoreAllowables
+    from aerotailor.materials.failure import PlyAllowables
 
 TWIST_STATIONS = (0.25, 0.5, 0.75, 0.86, 1.0)  # fractions of the span from the root rib to the tip rib
 
@@ -376,6 +367,13 @@ class CheckTerms:
 def build_check_terms(glider: Glider, zones: tuple[str, ...], points: tuple[int, ...]) -> CheckTerms:
     """The checks' data of ``glider``'s right wing for design ``zones`` at flight points ``points`` (its spar-cap
     bars in the order of :class:`CapStations`' right-wing bars)."""
+    from aerotailor.glider.allowables import bar_strain_allowables, core_allowables, ply_allowables, sandwich_core
+    from aerotailor.glider.design_loads import ULTIMATE_FACTOR
+    from aerotailor.glider.sandwich_skins import shear_strain_matrix
+    from aerotailor.glider.skin_panels import shell_zones_and_parts, spar_caps, wing_skin_panels
+    from aerotailor.structure.bar_strain import bar_strain_matrix
+    from aerotailor.structure.ply_strain import shell_strain_matrix
+
     model, config = glider.model, glider.config
     zone, part = shell_zones_and_parts(glider)
     on_wing = np.isin(part, ["wing_right", *(f"{c.name}_right" for c in config.wing.control_surfaces)])
@@ -478,6 +476,8 @@ def add_cap_stations(zoned: ZonedModes, glider: Glider) -> CapStations:
     zero), and takes the config's E t0_s K_s, ρ t0_s M_s out of K0, M0 (so that the config's thicknesses give the
     model's K and M). Returns the stations' data; ``zoned`` (or another on the same model, e.g. the antisymmetric
     one of the roll design) takes them again with :func:`append_cap_bases`."""
+    from aerotailor.glider.skin_panels import spar_caps
+
     config, model = glider.config, glider.model
     bars, y, width = [], [], []
     for surface in ("wing_right", "wing_left"):
@@ -608,6 +608,8 @@ def build_free_terms(data: TailoringData, out: str | Path, speeds_kmh, n_modes: 
     :func:`build_stability_terms`, its Mach number the speeds' middle one, ``ks_weight`` its ρ_KS); with
     ``roll_speed_kmh`` the roll-rate ratio's design model at that speed on the same zoned structure; per case of
     ``mass_cases`` (not the reference's) its modes on the same bases with that case's deck's M."""
+    from aerotailor.glider.effectiveness import roll_design
+
     reference = data.glider
     glider = build_glider(reference.config, reference.density, out, reference.case, circuits=True,
                           mesh=reference.mesh)
