@@ -4,8 +4,11 @@ printing; one module per command, the physics in the core packages."""
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from importlib import import_module
 from pathlib import Path
 
 from aerotailor import __version__
@@ -18,30 +21,43 @@ GC_THRESHOLD = 10_000  # container allocations between the cyclic collector's yo
 # default): a command allocates hundreds of thousands (cards, matplotlib artists), little of it cyclic garbage
 
 
+_frozen = False  # a command runs with its modules frozen (gc.freeze), unfrozen at its end
+
+
+@contextmanager
+def paused_collector() -> Iterator[None]:
+    """The cyclic collector paused while the block imports modules; within a command (:func:`_command`) what they
+    made is kept out of the collector's passes until the command ends (:func:`gc.freeze`)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if _frozen:
+            gc.freeze()
+        if enabled:
+            gc.enable()
+
+
 def _command(name: str):
     """The ``run`` of command module ``name``, imported when the command runs (``--help`` stays fast). The
     modules' objects live as long as the process: they are imported with the cyclic collector paused and kept
-    out of its passes while the command runs (:func:`gc.freeze`; a full pass would scan them all again), and
-    the collector is as it was afterwards (for callers of :func:`main` in one process, e.g. the tests)."""
+    out of its passes while the command runs (:func:`paused_collector`; a full pass would scan them all again),
+    and the collector is as it was afterwards (for callers of :func:`main` in one process, e.g. the tests)."""
     def run(args: argparse.Namespace) -> None:
-        import gc
-        from importlib import import_module
-
-        threshold, enabled, freeze = gc.get_threshold(), gc.isenabled(), gc.get_freeze_count() == 0
-        gc.disable()
+        global _frozen
+        threshold = gc.get_threshold()
+        _frozen = gc.get_freeze_count() == 0  # (a caller's own frozen objects are left as they are)
+        frozen = _frozen
         try:
-            module = import_module(f"aerotailor.cli.{name}")
-            if freeze:  # (a caller's own frozen objects are left as they are)
-                gc.freeze()
+            with paused_collector():
+                module = import_module(f"aerotailor.cli.{name}")
             gc.set_threshold(GC_THRESHOLD, *threshold[1:])
-        finally:
-            if enabled:
-                gc.enable()
-        try:
             module.run(args)
         finally:
-            if freeze:
+            if frozen:
                 gc.unfreeze()
+            _frozen = False
             gc.set_threshold(*threshold)
     return run
 

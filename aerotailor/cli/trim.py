@@ -6,14 +6,11 @@ import argparse
 from functools import partial
 from importlib import import_module
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 
-from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND, FlightCondition
+from aerotailor.cli import paused_collector
 from aerotailor.errors import InputError
-from aerotailor.glider.envelope import check_strict, describe, flag_rows, flag_warnings
-from aerotailor.glider.sweep import COLUMNS, DIVERGENCE_KIND, mode_convergence, parse_speeds, trim_sweep
 from aerotailor.post.beside import Prepared
 
 WRITERS = ("aerotailor.post.trim_plots", "aerotailor.post.vtk")  # matplotlib and meshio: a sixth of the command
@@ -29,35 +26,6 @@ def _import(modules: tuple[str, ...]) -> None:
             return
 
 
-def _figures(out: Path, nz: float, rows: list[dict], title: str, mesh: dict, shapes: dict, scale: float) -> None:
-    """trim.png and deformation.png (with ``shapes``) in a forked copy of this process, deformed.png and the VTK
-    (``mesh``: points, quads, trias, beams) here: matplotlib draws in Python on one thread, two figures in two
-    processes take the time of the longer one."""
-    from aerotailor.post.beside import beside
-    from aerotailor.post.files import save_figure
-    from aerotailor.post.trim_plots import deformation_figure, deformed_figure, trim_figure
-    from aerotailor.post.vtk import write_vtk
-
-    sweep = {nz: SimpleNamespace(rows=rows)}
-
-    def graphs() -> None:
-        save_figure(out / "trim.png", trim_figure(sweep, title))
-        if shapes:
-            save_figure(out / "deformation.png", deformation_figure(sweep, title))
-
-    if not shapes:  # (the rigid trim alone: its one graph)
-        graphs()
-        return
-    graphs_written = beside(graphs)
-    try:
-        save_figure(out / "deformed.png", deformed_figure(mesh["points"], mesh["quads"], shapes, scale,
-                                                          f"G18 elastic trim, n_z = {nz:g}"))
-        write_vtk(out / "deformed.vtk", mesh["points"], mesh["quads"], mesh["trias"], mesh["beams"],
-                  {f"deformation_{k.replace(' ', '_').replace('/', '')}_m": v for k, v in shapes.items()})
-    finally:
-        graphs_written()
-
-
 def run(args: argparse.Namespace) -> None:
     if args.convergence and args.only == "rigid":
         raise InputError("--convergence with --only rigid: the convergence table is the elastic trim's")
@@ -65,6 +33,28 @@ def run(args: argparse.Namespace) -> None:
         raise InputError(f"--nz {args.nz}: the load factor must be finite")
     if args.modes < 1:
         raise InputError(f"--modes {args.modes}: the number of elastic modes must be >= 1")
+    # the figures' process, forked first (before the command starts threads, and while this process is small: the
+    # pages it shares copy-on-write with the figures' are few), imports matplotlib and meshio on the other core
+    # while this one imports the trim's modules and computes
+    figures = Prepared(partial(_import, WRITERS))
+    try:
+        with paused_collector():
+            import_module("aerotailor.glider.sweep")
+        _sweep(args, figures)
+    finally:
+        figures.close()  # (after a failure here: the figures' process ended)
+
+
+def _sweep(args: argparse.Namespace, figures: Prepared) -> None:
+    from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND, FlightCondition
+    from aerotailor.glider.envelope import check_strict, describe, flag_rows, flag_warnings
+    from aerotailor.glider.lifting_surface import wing_planform
+    from aerotailor.glider.model import build_glider
+    from aerotailor.glider.sweep import COLUMNS, DIVERGENCE_KIND, mode_convergence, parse_speeds, trim_sweep
+    from aerotailor.glider.trim_model import build_trim_model
+    from aerotailor.post.files import write_csv, write_json
+    from aerotailor.post.trim_files import write_trim_figures
+
     case = args.mass_case or "reference"
     flights = [FlightCondition.from_kmh(v, args.nz, case) for v in parse_speeds(args.speeds)]
     fastest = max(flights, key=lambda f: f.mach)
@@ -73,21 +63,6 @@ def run(args: argparse.Namespace) -> None:
                          f"air; the lattice is subsonic (speeds below {SEA_LEVEL_SPEED_OF_SOUND / KMH:.0f} km/h)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    # the figures' process, forked before the command starts threads, imports matplotlib and meshio on the other
-    # core while this one computes
-    figures = Prepared(partial(_import, WRITERS))
-    try:
-        _sweep(args, out, case, flights, figures)
-    finally:
-        figures.close()  # (after a failure here: the figures' process ended)
-
-
-def _sweep(args: argparse.Namespace, out: Path, case: str, flights: list[FlightCondition], figures: Prepared) -> None:
-    from aerotailor.glider.lifting_surface import wing_planform
-    from aerotailor.glider.model import build_glider
-    from aerotailor.glider.trim_model import build_trim_model
-    from aerotailor.post.files import write_csv, write_json
-
     models = (args.only,) if args.only else ("elastic", "rigid")
     glider = build_glider(args.config, args.mesh, out / "structure", case, lock_hinges=True)  # meshed once
     modal = None
@@ -110,7 +85,7 @@ def _sweep(args: argparse.Namespace, out: Path, case: str, flights: list[FlightC
             "trias": structure.shells.nodes[structure.shells.is_tria][:, :3], "beams": structure.beams.nodes}
     biggest = max((np.abs(t).max() for t in shapes.values()), default=0.0)
     scale = float(max(1.0, round(1.5 / max(biggest, 1e-9))))  # the largest shows as about 1.5 m
-    figures.send(_figures, out, args.nz, result.rows, title, mesh if shapes else {}, shapes, scale)
+    figures.send(write_trim_figures, out, args.nz, result.rows, title, mesh if shapes else {}, shapes, scale)
     files = {"csv": "trim.csv", "trim_png": "trim.png", "deck": "structure/glider.bdf"}
     data_out = {"glider": {"config": glider.config.source, "mesh": args.mesh, "mass_case": case,
                            "mass_kg": mass, "cg_m": cg.tolist(), "mac_m": chord,
