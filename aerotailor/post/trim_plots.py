@@ -147,4 +147,3 @@ def _front_area(faces: np.ndarray) -> np.ndarray:
     """Area of each quadrilateral (n, 4, 3) projected on the y-z plane (half the cross product of its diagonals)."""
     d1, d2 = faces[:, 2, 1:] - faces[:, 0, 1:], faces[:, 3, 1:] - faces[:, 1, 1:]
     return 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
-
