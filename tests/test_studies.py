@@ -50,9 +50,10 @@ def _trim_rows(config: Path | None, out: Path) -> list[dict]:
 def test_final_toml_of_the_baseline_is_the_g18(tmp_path) -> None:
     """The study's final.toml writer on the baseline design (every ply one cured ply at its angle, the config's
     caps, no mass change): the override the ``trim`` command takes with --config trims as the study's zones config
-    (the G18's laminates on the twelve zones, the same caps, wing mass and control surfaces), a ply 1.3 cured plies thick becomes two plies of
-    its material, a 7.3 mm foam core one ply of an 8 mm material with the foam's properties, a cap 7.23 mm thick
-    7.3 mm, and 3 kg more laminate and caps 1.5 kg more configured mass per wing."""
+    (the G18's laminates on the twelve zones, the same caps, wing mass and control surfaces), a ply 1.3 cured
+    plies thick becomes two plies of its material, a 7.3 mm foam core one ply of an 8 mm material with the foam's
+    properties, a cap 7.23 mm thick 7.3 mm, and 3 kg more laminate and caps 1.5 kg more configured mass per
+    wing."""
     sys.path.insert(0, str(STUDIES))
     from tailor_wing import final_override
     from tailoring_setup import ZONES_TOML
