@@ -53,10 +53,14 @@ def test_bad_zone_keys_are_named(tmp_path, text, message) -> None:
 
 def test_the_split_carrying_the_g18_laminates_trims_as_the_g18(tmp_path) -> None:
     """Same elements in the same order, zones renamed: the trim (α, elevator, tip deflection, twist, root bending)
-    of the override equals the default's to 1e-12; every skin panel lies in one zone of its own side."""
+    of the study's skin split (its [wing] and [zones], not its control surfaces: the elevator's balance masses
+    change the trim) equals the default's to 1e-12; every skin panel lies in one zone of its own side."""
     flights = [FlightCondition.from_kmh(v, n_z) for v, n_z in ((150.0, 1.0), (280.0, 4.0))]
+    text = ZONES_TOML.read_text()
+    split = tmp_path / "split.toml"
+    split.write_text(text[:text.index("[[")])
     rows = {}
-    for name, path in (("default", None), ("split", ZONES_TOML)):
+    for name, path in (("default", None), ("split", split)):
         glider = build_glider(path, "coarse", tmp_path / name, "reference", lock_hinges=True)
         rows[name] = trim_sweep(glider, flights, ("elastic",), progress=False).result.rows
     keys = ("alpha_deg", "elevator_deg", "tip_deflection_mm", "twist86_deg", "root_bending_Nm")
