@@ -21,11 +21,15 @@ class ModalComp(om.ExplicitComponent):
     Derivatives matrix-free: forward, the product with Nelson's dense Jacobian (every mode depends on every
     zone; one solve per mode with a right-hand side per design parameter, computed once per design);
     reverse, :meth:`~aerotailor.structure.design_modes.ZonedModes.adjoint` (one right-hand side per mode and
-    seed), so that a few outputs of many design variables pay for the modes' factorisations and hardly more.
+    seed, on the modes' factors kept for the design unless ``keep_factors`` is False), so that a few outputs of
+    many design variables pay for the modes' factorisations and hardly more.
     """
 
     def initialize(self) -> None:
         self.options.declare("zoned", types=ZonedModes, desc="the structural model with its design zones")
+        self.options.declare("keep_factors", default=True, types=bool,
+                             desc="reverse: the modes' factors kept for every seed of a design (False: one seed "
+                             "per design, each mode factored for it alone)")
 
     def setup(self) -> None:
         zoned: ZonedModes = self.options["zoned"]
@@ -76,7 +80,8 @@ class ModalComp(om.ExplicitComponent):
         n_modes, n_out = zoned.n_modes, len(zoned.output_dofs)
         omega2_bar = d_outputs["omega2"] if "omega2" in d_outputs else np.zeros(n_modes)
         shapes_bar = d_outputs["mode_shapes"] if "mode_shapes" in d_outputs else np.zeros((n_out, n_modes))
-        gradient = zoned.adjoint(self._solve(inputs, derivatives=False), omega2_bar, shapes_bar)
+        gradient = zoned.adjoint(self._solve(inputs, derivatives=False), omega2_bar, shapes_bar,
+                                 keep=self.options["keep_factors"])
         for name, block in blocks:
             if name in d_inputs:
                 d_inputs[name] += gradient[block]

@@ -34,6 +34,8 @@ from aerotailor.components.zone_plies_comp import ZonePliesComp
 from aerotailor.components.zone_stack_comp import ZoneStackComp
 from aerotailor.glider.tailoring import CheckTerms, ControlsFreeTerms, MassCaseTerms, StabilityTerms, TailoringData
 
+ZONE_INPUTS = ("A", "B", "D", "transverse_shear", "mass_per_area")  # the zones' laminates, ZoneStackComp's outputs
+
 
 class TailoringGroup(om.Group):
     """Design variables ``zone{z}.ply_thickness`` (m) and ``zone{z}.ply_angle`` (deg) of each design zone;
@@ -55,7 +57,10 @@ class TailoringGroup(om.Group):
     ``stability`` (:class:`~aerotailor.glider.tailoring.StabilityTerms`) adds the constraints on the same
     ``data.zoned.n_modes`` symmetric elastic modes (``modes``, shared with the modal trim): ``flutter.ks``
     = KS(g − g_req) over every PK root at every speed and ``flutter.damping``, ``divergence.margin`` =
-    q_req/q_D − 1 and ``divergence.inverse_pressure``; each ≤ 0 when clear.
+    q_req/q_D − 1 and ``divergence.inverse_pressure``; each ≤ 0 when clear. With the direct trim the chain is
+    the sub-problem ``stability`` (an om.SubmodelComp whose partials are its reverse totals): ``flutter.ks`` and
+    ``divergence.margin`` are its outputs promoted under those names, ``flutter.damping`` and
+    ``divergence.inverse_pressure`` its problem's (``stability.problem``).
 
     ``effectiveness`` (:class:`~aerotailor.aeroelastic.effectiveness.RollDesign`, from
     :func:`~aerotailor.glider.effectiveness.roll_design` on the same locked-hinge glider and zones in the order of
@@ -63,11 +68,12 @@ class TailoringGroup(om.Group):
     elastic over rigid, controls fixed, on the zones' laminates (their mass per area the laminate's alone).
 
     ``free`` (:class:`~aerotailor.glider.tailoring.ControlsFreeTerms`, the same zones in the same order) adds the
-    controls-free constraints on the glider on its control circuits: ModalComp ``modes_free`` (the whole
-    structure's ``free.n_modes`` elastic modes) → OscillatoryGAFComp ``stability_gaf_free`` → FlutterComp
-    ``flutter_free`` (``flutter_free.ks`` ≤ 0 when clear, ``flutter_free.damping``), per other mass case of
-    ``free.cases`` the same as ``modes_free_{case}``, ``stability_gaf_free_{case}``, ``flutter_free_{case}``; and
-    EffectivenessComp ``effectiveness_free`` (``effectiveness_free.roll_rate_ratio``)."""
+    controls-free constraints on the glider on its control circuits: the sub-problem ``stability_free`` of
+    ModalComp ``modes_free`` (the whole structure's ``free.n_modes`` elastic modes) → OscillatoryGAFComp
+    ``stability_gaf_free`` → FlutterComp ``flutter_free`` (its output ``flutter_free.ks`` ≤ 0 when clear; its
+    problem's ``flutter_free.damping``), per other mass case of ``free.cases`` the same as
+    ``stability_free_{case}`` (``flutter_free_{case}.ks``); and EffectivenessComp ``effectiveness_free``
+    (``effectiveness_free.roll_rate_ratio``)."""
 
     def initialize(self) -> None:
         self.options.declare("data", types=TailoringData, recordable=False)
@@ -107,7 +113,7 @@ class TailoringGroup(om.Group):
                 raise ValueError(f"TailoringGroup: the roll design has {roll.zoned.n_zones} zones, the data "
                                  f"{data.zoned.n_zones}")
             self.add_subsystem("effectiveness", EffectivenessComp(design=roll))
-            for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            for name in ZONE_INPUTS:
                 self.connect(f"zones.{name}", f"effectiveness.{name}")
         if self.options["free"] is not None:
             self._controls_free(data, self.options["free"])
@@ -126,10 +132,10 @@ class TailoringGroup(om.Group):
                                                           weights=caps.weights[:len(caps.right_y)]))
         self.add_subsystem("zones", ZoneStackComp(n_zones=data.zoned.n_zones))
         for z in range(nz):
-            for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            for name in ZONE_INPUTS:
                 self.connect(f"{laminate.format(z=z)}.{name}", f"zones.{name}_{z}")
         for s in range(0 if caps is None else caps.n_stations):
-            for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            for name in ZONE_INPUTS:
                 self.connect(f"caps.{name}", f"zones.{name}_{nz + s}", src_indices=om.slicer[s:s + 1])
         self.add_subsystem("mass", MassComp(mass0=float(data.mass0), moment0=float(data.moment0),
                                             area=data.zone_area, x=data.zone_x, mass_per_area0=data.mass_per_area0))
@@ -168,7 +174,7 @@ class TailoringGroup(om.Group):
         n_points = len(data.speed)
         self.add_subsystem("trim", DirectTrimComp(direct=data.direct,
                                                   extra=[] if data.checks is None else data.checks.extra))
-        for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+        for name in ZONE_INPUTS:
             self.connect(f"zones.{name}", f"trim.{name}")
         self.connect("mass.mass", "trim.mass")
         self.connect("mass.x_cg", "trim.x_cg")
@@ -189,7 +195,7 @@ class TailoringGroup(om.Group):
         self.connect("zones.mass_per_area", f"mass_{name}.mass_per_area")
         self.add_subsystem(f"trim_{name}", DirectTrimComp(direct=case.direct,
                                                           extra=[] if case.checks is None else case.checks.extra))
-        for quantity in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+        for quantity in ZONE_INPUTS:
             self.connect(f"zones.{quantity}", f"trim_{name}.{quantity}")
         self.connect(f"mass_{name}.mass", f"trim_{name}.mass")
         self.connect(f"mass_{name}.x_cg", f"trim_{name}.x_cg")
@@ -299,55 +305,54 @@ class TailoringGroup(om.Group):
 
     def _modes(self, data: TailoringData) -> None:
         self.add_subsystem("modes", ModalComp(zoned=data.zoned))
-        for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+        for name in ZONE_INPUTS:
             self.connect(f"zones.{name}", f"modes.{name}")
 
     def _stability(self, data: TailoringData, terms: StabilityTerms, add_modes: bool) -> None:
         """ModalComp (unless the modal trim has it) → OscillatoryGAFComp on the spline rows (W(k) and W0 in one
-        stack) → FlutterComp on Q_hh(k), DivergenceComp on the steady Q_hh."""
-        n_modes, n_k = data.zoned.n_modes, terms.n_k
-        if add_modes:
-            self._modes(data)
-        self.add_subsystem("stability_gaf", OscillatoryGAFComp(work=terms.work, n_modes=n_modes))
-        self.connect("modes.mode_shapes", "stability_gaf.mode_shapes", src_indices=om.slicer[:data.n_spline, :])
-        self.add_subsystem("flutter", FlutterComp(n_modes=n_modes, k=terms.k, c_ref=terms.c_ref, speeds=terms.speeds,
-                                                  density=terms.density, modal_damping=terms.modal_damping,
-                                                  required_damping=terms.required_damping,
-                                                  ks_weight=terms.ks_weight))
-        self.connect("modes.omega2", "flutter.omega2")
-        for part in ("real", "imag"):
-            self.connect(f"stability_gaf.Qhh_{part}", f"flutter.Qhh_{part}", src_indices=om.slicer[:n_k, :, :])
-        self.add_subsystem("divergence", DivergenceComp(n_modes=n_modes, required_pressure=terms.required_pressure))
-        self.connect("modes.omega2", "divergence.omega2")
-        self.connect("stability_gaf.Qhh_real", "divergence.Qhh", src_indices=om.slicer[n_k, :, :])
+        stack) → FlutterComp on Q_hh(k), DivergenceComp on the steady Q_hh; with ``add_modes`` (the direct trim) the
+        chain as the sub-problem ``stability`` (:meth:`_reverse_chain`)."""
+        if not add_modes:
+            _flutter_chain(self, data.zoned.n_modes, terms, terms.work, "", data.n_spline, divergence=True)
+            return
+        self._reverse_chain("stability", data.zoned, terms, terms.work, "", data.n_spline, divergence=True)
+
+    def _reverse_chain(self, name: str, zoned, terms: StabilityTerms, work: np.ndarray, suffix: str,
+                       spline_rows: int | None, divergence: bool) -> None:
+        """ModalComp ``modes{suffix}`` → OscillatoryGAFComp → FlutterComp (→ DivergenceComp) in a sub-problem, the
+        SubmodelComp ``name`` on the zones' laminates, its constraint outputs promoted as the components' own
+        (``flutter{suffix}.ks``, ``divergence.margin``). Its partials are the sub-problem's totals, reverse (OpenMDAO's
+        choice for its one or two scalar outputs against the zones' 22 entries each): one adjoint right-hand side
+        per mode and output (ModalComp's adjoint, OscillatoryGAFComp's reverse product) instead of Nelson's one per
+        zone entry, and one dense row per output to the whole model's forward pass; the modes' factors kept for
+        the second output's seed where there are two. The SubmodelComp's ``problem`` holds the chain's other
+        outputs (``flutter{suffix}.damping``, ``divergence.inverse_pressure``)."""
+        inner = om.Problem(reports=False)
+        inner.model.add_subsystem(f"modes{suffix}", ModalComp(zoned=zoned, keep_factors=divergence),
+                                  promotes_inputs=list(ZONE_INPUTS))
+        _flutter_chain(inner.model, zoned.n_modes, terms, work, suffix, spline_rows, divergence)
+        outputs = [f"flutter{suffix}.ks"] + (["divergence.margin"] if divergence else [])
+        self.add_subsystem(name, om.SubmodelComp(problem=inner, inputs=list(ZONE_INPUTS),
+                                                 outputs=[(o, o.replace(".", "_")) for o in outputs]),
+                           promotes_outputs=[(o.replace(".", "_"), o) for o in outputs])
+        for quantity in ZONE_INPUTS:
+            self.connect(f"zones.{quantity}", f"{name}.{quantity}")
 
     def _controls_free(self, data: TailoringData, free: ControlsFreeTerms) -> None:
-        """ModalComp → OscillatoryGAFComp (W(k) alone) → FlutterComp of the reference and each of ``free.cases``,
-        EffectivenessComp of ``free.roll``, all on the zones' laminates."""
+        """The sub-problem (:meth:`_reverse_chain`) ``stability_free`` of ModalComp ``modes_free`` →
+        OscillatoryGAFComp (W(k) alone) → FlutterComp ``flutter_free`` of the reference, ``stability_free_{case}``
+        of each of ``free.cases``, EffectivenessComp of ``free.roll``, all on the zones' laminates."""
         if free.zoned.n_zones != data.zoned.n_zones:
             raise ValueError(f"TailoringGroup: the controls-free modes have {free.zoned.n_zones} zones, the data "
                              f"{data.zoned.n_zones}")
         terms = free.stability
-        for suffix, zoned in ([("", free.zoned)] + [(f"_{c}", z) for c, z in free.cases.items()]
+        for suffix, zoned in ([("_free", free.zoned)] + [(f"_free_{c}", z) for c, z in free.cases.items()]
                               if terms is not None else []):
-            modes = self.add_subsystem(f"modes_free{suffix}", ModalComp(zoned=zoned))
-            gaf = self.add_subsystem(f"stability_gaf_free{suffix}",
-                                     OscillatoryGAFComp(work=terms.work[:terms.n_k], n_modes=zoned.n_modes))
-            flutter = self.add_subsystem(
-                f"flutter_free{suffix}", FlutterComp(n_modes=zoned.n_modes, k=terms.k, c_ref=terms.c_ref,
-                                                     speeds=terms.speeds, density=terms.density,
-                                                     modal_damping=terms.modal_damping,
-                                                     required_damping=terms.required_damping,
-                                                     ks_weight=terms.ks_weight))
-            for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
-                self.connect(f"zones.{name}", f"{modes.name}.{name}")
-            self.connect(f"{modes.name}.mode_shapes", f"{gaf.name}.mode_shapes")
-            self.connect(f"{modes.name}.omega2", f"{flutter.name}.omega2")
-            for part in ("real", "imag"):
-                self.connect(f"{gaf.name}.Qhh_{part}", f"{flutter.name}.Qhh_{part}")
+            self._reverse_chain(f"stability{suffix}", zoned, terms, terms.work[:terms.n_k], suffix, None,
+                                divergence=False)
         if free.roll is not None:
             self.add_subsystem("effectiveness_free", EffectivenessComp(design=free.roll))
-            for name in ("A", "B", "D", "transverse_shear", "mass_per_area"):
+            for name in ZONE_INPUTS:
                 self.connect(f"zones.{name}", f"effectiveness_free.{name}")
 
     def _modal_trim(self, data: TailoringData) -> None:
@@ -371,3 +376,25 @@ class TailoringGroup(om.Group):
         self.connect("modes.mode_shapes", "deformation.mode_shapes")
         self.connect("trim.eta", "deformation.eta")
         self.promotes("trim", inputs=[("speed", "speed"), ("density", "density"), ("nz", "nz")])
+
+
+def _flutter_chain(group: om.Group, n_modes: int, terms: StabilityTerms, work: np.ndarray, suffix: str,
+                   spline_rows: int | None, divergence: bool) -> None:
+    """OscillatoryGAFComp ``stability_gaf{suffix}`` on ModalComp ``modes{suffix}``'s first ``spline_rows`` rows
+    (all with None) → FlutterComp ``flutter{suffix}``, with ``divergence`` DivergenceComp ``divergence`` on the
+    steady Q_hh (``work``'s last matrix W0), in ``group``."""
+    modes, gaf, flutter = f"modes{suffix}", f"stability_gaf{suffix}", f"flutter{suffix}"
+    n_k = terms.n_k
+    group.add_subsystem(gaf, OscillatoryGAFComp(work=work, n_modes=n_modes))
+    group.connect(f"{modes}.mode_shapes", f"{gaf}.mode_shapes",
+                  src_indices=om.slicer[:, :] if spline_rows is None else om.slicer[:spline_rows, :])
+    group.add_subsystem(flutter, FlutterComp(n_modes=n_modes, k=terms.k, c_ref=terms.c_ref, speeds=terms.speeds,
+                                             density=terms.density, modal_damping=terms.modal_damping,
+                                             required_damping=terms.required_damping, ks_weight=terms.ks_weight))
+    group.connect(f"{modes}.omega2", f"{flutter}.omega2")
+    for part in ("real", "imag"):
+        group.connect(f"{gaf}.Qhh_{part}", f"{flutter}.Qhh_{part}", src_indices=om.slicer[:n_k, :, :])
+    if divergence:
+        group.add_subsystem("divergence", DivergenceComp(n_modes=n_modes, required_pressure=terms.required_pressure))
+        group.connect(f"{modes}.omega2", "divergence.omega2")
+        group.connect(f"{gaf}.Qhh_real", "divergence.Qhh", src_indices=om.slicer[n_k, :, :])

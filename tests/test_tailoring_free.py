@@ -14,7 +14,7 @@ from aerotailor.errors import InputError
 
 KS = "g.flutter_free.ks"
 KS_MAXIMUM = "g.flutter_free_maximum.ks"
-DAMPING = "g.flutter_free.damping"
+DAMPING = "flutter_free.damping"  # of the sub-problem g.stability_free (TailoringGroup._reverse_chain)
 RATIO = "g.effectiveness_free.roll_rate_ratio"
 V_D_KMH = 311.0
 N_MODES = 30  # tailoring_setup.FREE_MODES
@@ -62,7 +62,7 @@ def test_flutter_and_roll_are_the_checks(problem, tmp_path) -> None:
     ks = p.get_val(KS)[0]
     assert ks == pytest.approx(truncated.value, rel=1e-7) and ks > 0.1  # the aileron circuit's flutter
     found = st.solve(basis, st.default_speeds_kmh(V_D_KMH), st.K_VALUES, 40).flutter
-    largest = p.get_val(DAMPING).max(axis=1)
+    largest = p.model.g.stability_free.problem.get_val(DAMPING).max(axis=1)
     below = SPEEDS_KMH < found["speed_kmh"]
     assert 140.0 < found["speed_kmh"] < 160.0
     assert np.all(largest[below] < 0.0) and largest[~below][0] > 0.0

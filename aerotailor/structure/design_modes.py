@@ -174,6 +174,7 @@ class ZonedModes:
         self.k_basis: list[sp.csr_matrix] | None = None  # the tangents at the design of the last matrices()
         self._design: tuple[bytes, sp.csr_matrix, list[sp.csr_matrix]] | None = None  # that design, its K_ff
         self._pencil: PencilFactor | None = None  # Nelson's systems, analysed once for every design
+        self._union: tuple[sp.csr_matrix, sp.csr_matrix] | None = None  # _patterns(), formed once
         self._adjoint_pencils: list[PencilFactor] = []  # one per mode: the adjoint's factors kept for every seed
         self._adjoint: tuple[DesignModes, list] | None = None  # the design they are factored for, their solvers
 
@@ -213,6 +214,7 @@ class ZonedModes:
         modes = copy.copy(self)
         modes.m0 = self.m0 + congruence(self.transform, sp.csr_matrix(change))
         modes._design, modes._pencil, modes._adjoint_pencils, modes._adjoint = None, None, [], None
+        modes._union = None
         return modes
 
     def append_zone(self, stiffness: sp.csr_matrix, mass: sp.csr_matrix, nominal: float, nominal_mass: float) -> None:
@@ -228,6 +230,7 @@ class ZonedModes:
         self.m0 = self.m0 - nominal_mass * mass
         self.n_zones += 1
         self._design, self._pencil, self._adjoint_pencils, self._adjoint = None, None, [], None
+        self._union = None
 
     def _condensed(self, z: int, c: np.ndarray) -> tuple[sp.csr_matrix, list[sp.csr_matrix]]:
         """Zone z's incompatible modes condensed at its parameters ``c`` (21,): P K_cc⁻¹ Pᵀ and its derivative
@@ -271,7 +274,9 @@ class ZonedModes:
 
     def _patterns(self) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         """The union of every design's K and M patterns (|K0| + Σ |K_zp| + Σ |P_z| |P_z|ᵀ over the
-        elements' modes, |M0| + Σ |M_z|)."""
+        elements' modes, |M0| + Σ |M_z|), formed once."""
+        if self._union is not None:
+            return self._union
         k_pattern = abs(self.k0)
         for z, row in enumerate(self.linear_basis):
             k_pattern = k_pattern + sum(abs(basis) for basis in row)
@@ -280,7 +285,8 @@ class ZonedModes:
                 coupling = sum(abs(p) for p in self.couplings[z])
                 blocks = sp.kron(sp.identity(n_e), np.ones((4, 4)), format="csr")
                 k_pattern = k_pattern + coupling @ blocks @ coupling.T
-        return k_pattern, abs(self.m0) + sum(abs(m) for m in self.m_basis)
+        self._union = (k_pattern, abs(self.m0) + sum(abs(m) for m in self.m_basis))
+        return self._union
 
     def _pencil_factor(self) -> PencilFactor:
         """One PARDISO analysis for the union of every design's K and M patterns."""
@@ -288,28 +294,23 @@ class ZonedModes:
             self._pencil = PencilFactor(*self._patterns())
         return self._pencil
 
-    def adjoint(self, modes: DesignModes, omega2_bar: np.ndarray, shapes_bar: np.ndarray) -> dict[str, np.ndarray]:
+    def adjoint(self, modes: DesignModes, omega2_bar: np.ndarray, shapes_bar: np.ndarray,
+                keep: bool = True) -> dict[str, np.ndarray]:
         """λ̄ᵀ dλ + Σ_i φ̄_iᵀ dφ_i (the reverse product of ``omega2`` and ``shapes``) by each input entry, as
         :func:`parameter_entries` gives them: ``omega2_bar`` (n_modes,), ``shapes_bar`` (n_out, n_modes). One
-        solve per mode with a seed, on factors of K − λ_i M kept for the design (one PARDISO analysis per
-        mode, once; the factors of every mode in memory together), so that further seeds of the same design
-        cost a solve per mode."""
+        solve per mode with a seed. With ``keep`` on factors of K − λ_i M kept for the design (one PARDISO
+        analysis per mode, once; the factors of every mode in memory together), so that further seeds of the
+        same design cost a solve per mode; without, each mode factored for this seed alone on Nelson's pencil
+        (one analysis, one factor in memory at a time): for one seed per design."""
         nz, n_par = self.n_zones, len(PARAMETERS)
         values, vectors = modes.omega2, modes.vectors
         biggest = np.argmax(np.abs(vectors), axis=0)
-        if self._adjoint is None or self._adjoint[0] is not modes:
-            if np.any(np.diff(values) <= 1e-8 * np.abs(values[1:])):
-                raise InputError("repeated eigenvalues among the design modes: their derivatives are not defined")
-            while len(self._adjoint_pencils) < len(values):
-                self._adjoint_pencils.append(PencilFactor(*self._patterns()))
-            first = self._adjoint_pencils[0]
-            first.set_pencil(modes.stiffness, modes.mass)
-            solvers = []
-            for mode, (lam, pencil) in enumerate(zip(values, self._adjoint_pencils, strict=False)):
-                pencil._k, pencil._m = first._k, first._m  # the same pattern: K and M on it converted once
-                solvers.append(pencil.factor(lam, biggest[mode:mode + 1], f"the adjoint system of mode {mode + 1}"))
-            self._adjoint = (modes, solvers)
-        solvers = self._adjoint[1]
+        if np.any(np.diff(values) <= 1e-8 * np.abs(values[1:])):
+            raise InputError("repeated eigenvalues among the design modes: their derivatives are not defined")
+        solvers = self._kept_factors(modes, biggest) if keep else None
+        if not keep:
+            pencil = self._pencil_factor()
+            pencil.set_pencil(modes.stiffness, modes.mass)
         gradient = np.zeros((nz, n_par + 1))
         seeds = self.output_rows.T @ shapes_bar  # s_i = Rᵀ φ̄_i, (n, n_modes)
         for mode in np.nonzero(np.any(seeds != 0.0, axis=0) | (omega2_bar != 0.0))[0]:
@@ -318,7 +319,11 @@ class ZonedModes:
             s_phi = s @ phi
             r = s - s_phi * m_phi
             r[biggest[mode]] = 0.0
-            w = solvers[mode](r) if np.any(r != 0.0) else np.zeros_like(r)
+            w = np.zeros_like(r)
+            if np.any(r != 0.0):
+                solve = solvers[mode] if keep else pencil.factor(lam, biggest[mode:mode + 1],
+                                                                 f"the adjoint system of mode {mode + 1}")
+                w = solve(r)
             a = omega2_bar[mode] + w @ m_phi
             for z in range(nz):
                 k_phi = (modes.k_basis[z] @ phi).reshape(n_par, -1)
@@ -327,6 +332,21 @@ class ZonedModes:
                 phi_m_phi = phi @ m_z_phi
                 gradient[z, n_par] += lam * (w @ m_z_phi) - (a * lam + 0.5 * s_phi) * phi_m_phi
         return parameter_entries(gradient)
+
+    def _kept_factors(self, modes: DesignModes, biggest: np.ndarray) -> list:
+        """The solvers of K − λ_i M (the largest component of φ_i held) of every mode of ``modes``, factored once
+        per design on pencils of their own."""
+        if self._adjoint is None or self._adjoint[0] is not modes:
+            while len(self._adjoint_pencils) < len(modes.omega2):
+                self._adjoint_pencils.append(PencilFactor(*self._patterns()))
+            first = self._adjoint_pencils[0]
+            first.set_pencil(modes.stiffness, modes.mass)
+            solvers = []
+            for mode, (lam, pencil) in enumerate(zip(modes.omega2, self._adjoint_pencils, strict=False)):
+                pencil._k, pencil._m = first._k, first._m  # the same pattern: K and M on it converted once
+                solvers.append(pencil.factor(lam, biggest[mode:mode + 1], f"the adjoint system of mode {mode + 1}"))
+            self._adjoint = (modes, solvers)
+        return self._adjoint[1]
 
     def _derivatives(self, k, m, values, vectors, k_basis) -> dict[str, np.ndarray]:
         nz, n_par, n_modes = self.n_zones, len(PARAMETERS), len(values)
