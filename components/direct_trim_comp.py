@@ -10,7 +10,7 @@ import openmdao.api as om
 from aerotailor.aeroelastic.direct_trim import DirectTrim
 from aerotailor.aeroelastic.flight import FlightCondition
 from aerotailor.errors import InputError
-from aerotailor.structure.design_modes import parameter_entries
+from aerotailor.structure.design_modes import ZonedModes, parameter_entries
 
 DESIGN_INPUTS = (("A", "A", "N/m"), ("B", "B", "N"), ("D", "D", "N*m"), ("transverse_shear", "H", "N/m"),
                  ("mass_per_area", "mass", "kg/m**2"))
@@ -24,8 +24,9 @@ class DirectTrimComp(om.ExplicitComponent):
     ``elevator`` (rad) and ``displacements`` (n_points, n_o) of the output DOFs (m, the spline DOFs first),
     and per entry (name, n_rows, units) of ``extra`` an output (n_points, n_rows) of the trim's extra rows
     (:class:`~aerotailor.aeroelastic.direct_trim.DirectTrim`'s ``extra_rows``, in their order: strains,
-    curvatures). Partials dense in the design (every output depends on every zone), block-diagonal in the flight
-    inputs."""
+    curvatures). Derivatives matrix-free on the trim's Jacobian by the zone parameters (every output depends on
+    every zone; block-diagonal in the flight inputs), computed once per solution: a forward product takes the zones
+    its seed moves (one for a ply variable: 22 columns of the 22 per zone), a reverse product every zone."""
 
     def initialize(self) -> None:
         self.options.declare("direct", types=DirectTrim)
@@ -59,17 +60,7 @@ class DirectTrimComp(om.ExplicitComponent):
             raise ValueError(f"DirectTrimComp: extra outputs of {start - 2 - direct.n_deformation} rows for the "
                              f"trim's {n_o - direct.n_deformation} extra rows")
         self._cache: tuple | None = None
-
-    def setup_partials(self) -> None:
-        direct: DirectTrim = self.options["direct"]
-        n = len(direct.terms.flights)
-        outputs = [name for name, _, _ in self._blocks]
-        self.declare_partials(outputs, [name for name, _, _ in DESIGN_INPUTS])
-        self.declare_partials(outputs, ["mass", "x_cg"])
-        for name, _ in FLIGHT_INPUTS:
-            for out, start, stop in self._blocks:  # block-diagonal: point p's rows on its own speed etc.
-                width = stop - start
-                self.declare_partials(out, name, rows=np.arange(n * width), cols=np.repeat(np.arange(n), width))
+        self._jacobian_cache: tuple | None = None  # (solution, its derivatives)
 
     def _flights(self, inputs) -> list[FlightCondition]:
         built = self.options["direct"].terms.flights
@@ -95,17 +86,56 @@ class DirectTrimComp(om.ExplicitComponent):
         for name, start, stop in self._blocks[2:]:
             outputs[name] = solution.displacements[:, start - 2:stop - 2]
 
-    def compute_partials(self, inputs, partials) -> None:
-        direct: DirectTrim = self.options["direct"]
-        derivatives = direct.derivatives(self._solve(inputs), float(inputs["mass"][0]), float(inputs["x_cg"][0]))
-        entries = parameter_entries(derivatives["design"])  # (n_points, 2 + n_o, zones, ...)
-        n = len(direct.terms.flights)
-        for out, start, stop in self._blocks:
-            rows = slice(start, stop)
-            for name, block, _ in DESIGN_INPUTS:
-                value = entries[block][:, rows]
-                partials[out, name] = value.reshape(n * value.shape[1], -1)
+    def _derivatives(self, inputs) -> dict[str, np.ndarray]:
+        """The trim's derivatives at these inputs, once per solution: ``design`` as (zones, n_points (2 + n_o),
+        22) (each zone's block contiguous), the rest (n_points, 2 + n_o)."""
+        solution = self._solve(inputs)
+        if self._jacobian_cache is None or self._jacobian_cache[0] is not solution:
+            direct: DirectTrim = self.options["direct"]
+            derivatives = direct.derivatives(solution, float(inputs["mass"][0]), float(inputs["x_cg"][0]))
+            design = derivatives.pop("design")
+            n_zones, n_parameters = design.shape[2:]
+            derivatives["design"] = np.ascontiguousarray(np.moveaxis(design, 2, 0)).reshape(n_zones, -1, n_parameters)
+            self._jacobian_cache = (solution, derivatives)
+        return self._jacobian_cache[1]
+
+    def compute_jacvec_product(self, inputs, d_inputs, d_outputs, mode) -> None:
+        derivatives = self._derivatives(inputs)
+        design = derivatives["design"]
+        n_zones, n_rows, n_parameters = design.shape
+        n = len(self.options["direct"].terms.flights)
+        if mode == "fwd":
+            change = np.zeros(n_rows)
+            parameters = np.zeros((n_zones, n_parameters))
+            blocks = {key: d_inputs[name] if name in d_inputs else np.zeros(inputs[name].shape)
+                      for name, key, _ in DESIGN_INPUTS}
+            parameters[:, :-1] = ZonedModes.parameters(blocks["A"], blocks["B"], blocks["D"], blocks["H"])
+            parameters[:, -1] = blocks["mass"]
+            for z in np.flatnonzero(np.any(parameters != 0.0, axis=1)):  # a design variable moves one zone
+                change += design[z] @ parameters[z]
+            change = change.reshape(n, -1)
             for name in ("mass", "x_cg"):
-                partials[out, name] = derivatives[name][:, rows].reshape(-1, 1)
+                if name in d_inputs:
+                    change += derivatives[name] * d_inputs[name][0]
             for name, _ in FLIGHT_INPUTS:
-                partials[out, name] = derivatives[name][:, rows].ravel()
+                if name in d_inputs:
+                    change += derivatives[name] * d_inputs[name][:, None]
+            for out, start, stop in self._blocks:
+                if out in d_outputs:
+                    d_outputs[out] += change[:, start:stop].reshape(d_outputs[out].shape)
+            return
+        seed = np.zeros((n, n_rows // n))
+        for out, start, stop in self._blocks:
+            if out in d_outputs:
+                seed[:, start:stop] = d_outputs[out].reshape(n, -1)
+        if any(name in d_inputs for name, _, _ in DESIGN_INPUTS):
+            entries = parameter_entries(np.einsum("r,zrk->zk", seed.ravel(), design))
+            for name, key, _ in DESIGN_INPUTS:
+                if name in d_inputs:
+                    d_inputs[name] += entries[key]
+        for name in ("mass", "x_cg"):
+            if name in d_inputs:
+                d_inputs[name] += np.sum(seed * derivatives[name])
+        for name, _ in FLIGHT_INPUTS:
+            if name in d_inputs:
+                d_inputs[name] += np.sum(seed * derivatives[name], axis=1)
