@@ -204,38 +204,44 @@ class TailoringGroup(om.Group):
         self.connect(f"trim_{name}.displacements", f"deformation_{name}.displacements")
 
     def _checks(self, data: TailoringData, checks: CheckTerms) -> None:
-        """Per checked flight point p and design zone z StrengthComp (``strength_p{p}_z{z}``) on the zone's
-        elements' strains and PanelLoadsComp → BucklingComp (``buckling_p{p}_z{z}``) on its skin panels, per
-        point SparCapComp (``spar_cap_p{p}``), all at ultimate (``checks.ultimate`` × the limit strains); the
-        same for each other mass case's checked points (``strength_{case}_p{p}_z{z}``, … on ``trim_{case}``);
-        the indices gathered in ``checks.strength`` (n_checked n_zones: point-major, the reference case's points
-        first, then each other case's), ``checks.buckling`` (n_checked × the zones with skin panels,
-        ``checks.panel_zones``), ``checks.wrinkling`` and ``checks.core_shear`` (n_checked × the sandwich zones,
-        ``checks.sandwich_zones``: SandwichComp ``sandwich_{label}_z{z}``) and ``cap_checks.spar_cap``
-        (n_checked,)."""
+        """The group ``checks``: per checked flight point p and design zone z StrengthComp
+        (``checks.strength_p{p}_z{z}``) on the zone's elements' strains and PanelLoadsComp → BucklingComp
+        (``checks.buckling_p{p}_z{z}``) on its skin panels, per point SparCapComp (``checks.spar_cap_p{p}``), all at
+        ultimate (``checks.ultimate`` × the limit strains); the same for each other mass case's checked points
+        (``checks.strength_{case}_p{p}_z{z}``, … on ``trim_{case}``); the indices gathered in ``checks.strength``
+        (n_checked n_zones: point-major, the reference case's points first, then each other case's),
+        ``checks.buckling`` (n_checked × the zones with skin panels, ``checks.panel_zones``), ``checks.wrinkling``
+        and ``checks.core_shear`` (n_checked × the sandwich zones, ``checks.sandwich_zones``: SandwichComp
+        ``checks.sandwich_{label}_z{z}``) and ``cap_checks.spar_cap`` (n_checked,; promoted from the group's
+        ``cap_checks``). The group's linear system is one assembled sparse Jacobian (DirectSolver, factored once
+        per linearisation: the checks are feed-forward), so that each right-hand side of the totals crosses its
+        some 700 components in one sparse solve."""
         sources = [("trim", "", checks)] + [(f"trim_{case.name}", f"{case.name}_", case.checks)
                                             for case in data.mass_cases if case.checks is not None]
+        group = self.add_subsystem("checks", om.Group(), promotes_outputs=["cap_checks.spar_cap"])
+        group.linear_solver = om.DirectSolver(assemble_jac=True)
         n_zones = len(data.zone_names)
         c = 0
         for trim, prefix, terms in sources:
             for p in terms.points:
-                self._point_checks(data, terms, trim, f"{prefix}p{p}", p, c)
+                self._point_checks(data, terms, group, trim, f"{prefix}p{p}", p, c)
                 c += 1
-        gathered = self.add_subsystem("checks", om.Group())  # after the checks: run order
         n_sandwich = c * len(checks.sandwich_zones)
         for name, size in (("strength", c * n_zones), ("buckling", c * len(checks.panel_zones)),
                            ("wrinkling", n_sandwich), ("core_shear", n_sandwich)):
             if not size:
                 continue
-            mux = gathered.add_subsystem(f"{name}_mux", om.MuxComp(vec_size=size), promotes=["*"])
+            mux = group.add_subsystem(f"{name}_mux", om.MuxComp(vec_size=size), promotes=["*"])
             mux.add_var(name, shape=(1,), axis=0)
-        self.add_subsystem("cap_checks", om.MuxComp(vec_size=c)).add_var("spar_cap", shape=(1,), axis=0)
+        group.add_subsystem("cap_checks", om.MuxComp(vec_size=c)).add_var("spar_cap", shape=(1,), axis=0)
 
-    def _point_checks(self, data: TailoringData, checks: CheckTerms, trim: str, label: str, p: int, c: int) -> None:
-        """The checks of flight point ``p`` of the trim ``trim`` (subsystems ``strength_{label}_z{z}``, …), the
-        ``c``-th checked point of the mux."""
+    def _point_checks(self, data: TailoringData, checks: CheckTerms, group: om.Group, trim: str, label: str, p: int,
+                      c: int) -> None:
+        """The checks of flight point ``p`` of the trim ``trim`` (subsystems ``strength_{label}_z{z}``, … of
+        ``group``, the checks), the ``c``-th checked point of the mux."""
         n_e, n_zones = checks.n_elements, len(data.zone_names)
         factor = float(checks.ultimate)
+        at = f"{group.name}."  # the checks' paths in this group
 
         def columns(elements: np.ndarray, width: int, total: int) -> np.ndarray:
             """Flat indices of ``elements``' ``width`` rows in point p's row of an output (n_points, total)."""
@@ -243,56 +249,55 @@ class TailoringGroup(om.Group):
 
         for z, stacking in enumerate(data.stackings):
             elements = checks.zone_elements[z]
-            strength = self.add_subsystem(
+            strength = at + group.add_subsystem(
                 f"strength_{label}_z{z}", StrengthComp(stacking=stacking, allowables=checks.allowables[z],
-                                                       num_elements=len(elements), load_factor=factor))
-            self._strains(trim, (f"{strength.name}.membrane_strain", f"{strength.name}.curvature"),
-                          columns(elements, 3, 3 * n_e))
-            self._plies(z, strength.name)
-            self.connect(f"{strength.name}.failure", f"checks.strength_{c * n_zones + z}")
+                                                       num_elements=len(elements), load_factor=factor)).name
+            self._strains(trim, (f"{strength}.membrane_strain", f"{strength}.curvature"), columns(elements, 3, 3 * n_e))
+            self._plies(z, strength)
+            group.connect(f"strength_{label}_z{z}.failure", f"strength_{c * n_zones + z}")
         for k, z in enumerate(checks.sandwich_zones):  # face wrinkling and core shear of the sandwich skins
             core, allowables = checks.cores[z]
             elements = checks.zone_elements[z]
-            sandwich = self.add_subsystem(
+            name = group.add_subsystem(
                 f"sandwich_{label}_z{z}", SandwichComp(stacking=data.stackings[z], core=core, allowables=allowables,
-                                                       num_elements=len(elements), load_factor=factor))
-            self._strains(trim, (f"{sandwich.name}.membrane_strain", f"{sandwich.name}.curvature"),
-                          columns(elements, 3, 3 * n_e))
-            self.connect(f"{trim}.shear_strains", f"{sandwich.name}.shear_strain",
+                                                       num_elements=len(elements), load_factor=factor)).name
+            sandwich = at + name
+            self._strains(trim, (f"{sandwich}.membrane_strain", f"{sandwich}.curvature"), columns(elements, 3, 3 * n_e))
+            self.connect(f"{trim}.shear_strains", f"{sandwich}.shear_strain",
                          src_indices=columns(elements, 2, 2 * n_e), flat_src_indices=True)
-            self._plies(z, sandwich.name)
-            self.connect(f"zone{z}.transverse_shear", f"{sandwich.name}.transverse_shear")
-            for name in ("wrinkling", "core_shear"):
-                self.connect(f"{sandwich.name}.{name}", f"checks.{name}_{c * len(checks.sandwich_zones) + k}")
+            self._plies(z, sandwich)
+            self.connect(f"zone{z}.transverse_shear", f"{sandwich}.transverse_shear")
+            for quantity in ("wrinkling", "core_shear"):
+                group.connect(f"{name}.{quantity}", f"{quantity}_{c * len(checks.sandwich_zones) + k}")
         panel_zones = checks.panel_zones
         for k, z in enumerate(panel_zones):  # the skin zones' panels (the webs and ribs have none)
             stacking = data.stackings[z]
-            loads = self.add_subsystem(f"panels_{label}_z{z}", PanelLoadsComp(averaging=checks.panel_averaging[z]))
-            buckling = self.add_subsystem(  # after its loads: a group runs its subsystems in the order added
+            loads = group.add_subsystem(f"panels_{label}_z{z}", PanelLoadsComp(averaging=checks.panel_averaging[z]))
+            buckling = group.add_subsystem(  # after its loads: a group runs its subsystems in the order added
                 f"buckling_{label}_z{z}", BucklingComp(stacking=stacking, a=checks.panel_a[z], b=checks.panel_b[z],
                                                        load_factor=factor))
-            self._strains(trim, (f"{loads.name}.strains", f"{loads.name}.curvatures"),
+            self._strains(trim, (f"{at}{loads.name}.strains", f"{at}{loads.name}.curvatures"),
                           columns(checks.panel_elements[z], 3, 3 * n_e))
-            self._plies(z, buckling.name)
-            self.connect(f"zone{z}.A", f"{loads.name}.A")
-            self.connect(f"zone{z}.B", f"{loads.name}.B")
-            self.connect(f"{loads.name}.nx", f"{buckling.name}.nx")
-            self.connect(f"{loads.name}.nxy", f"{buckling.name}.nxy")
-            self.connect(f"{buckling.name}.buckling", f"checks.buckling_{c * len(panel_zones) + k}")
-        caps = self.add_subsystem(f"spar_cap_{label}", SparCapComp(num_bars=checks.n_bars, tension=checks.cap_tension,
-                                                                   compression=checks.cap_compression,
-                                                                   load_factor=factor))
+            self._plies(z, at + buckling.name)
+            self.connect(f"zone{z}.A", f"{at}{loads.name}.A")
+            self.connect(f"zone{z}.B", f"{at}{loads.name}.B")
+            group.connect(f"{loads.name}.nx", f"{buckling.name}.nx")
+            group.connect(f"{loads.name}.nxy", f"{buckling.name}.nxy")
+            group.connect(f"{buckling.name}.buckling", f"buckling_{c * len(panel_zones) + k}")
+        caps = group.add_subsystem(f"spar_cap_{label}", SparCapComp(num_bars=checks.n_bars, tension=checks.cap_tension,
+                                                                    compression=checks.cap_compression,
+                                                                    load_factor=factor))
         bars = np.arange(checks.n_bars)
-        self.connect(f"{trim}.cap_strains", f"{caps.name}.axial_strain",
+        self.connect(f"{trim}.cap_strains", f"{at}{caps.name}.axial_strain",
                      src_indices=columns(bars, 1, checks.n_bars), flat_src_indices=True)
-        self.connect(f"{trim}.cap_curvatures", f"{caps.name}.curvature",
+        self.connect(f"{trim}.cap_curvatures", f"{at}{caps.name}.curvature",
                      src_indices=columns(bars, 2, 2 * checks.n_bars), flat_src_indices=True)
         if data.caps is None:
-            self.set_input_defaults(f"{caps.name}.thickness", 2.0 * checks.cap_half_depth, units="m")
+            self.set_input_defaults(f"{at}{caps.name}.thickness", 2.0 * checks.cap_half_depth, units="m")
         else:
-            self.connect("caps.bar_thickness", f"{caps.name}.thickness")
-        self.set_input_defaults(f"{caps.name}.width", 2.0 * checks.cap_half_width, units="m")
-        self.connect(f"{caps.name}.failure", f"cap_checks.spar_cap_{c}")
+            self.connect("caps.bar_thickness", f"{at}{caps.name}.thickness")
+        self.set_input_defaults(f"{at}{caps.name}.width", 2.0 * checks.cap_half_width, units="m")
+        group.connect(f"{caps.name}.failure", f"cap_checks.spar_cap_{c}")
 
     def _strains(self, trim: str, targets: tuple[str, str], indices: np.ndarray) -> None:
         """The trim's strain and curvature rows ``indices`` to the ``targets`` (membrane strain, curvature)."""

@@ -157,3 +157,27 @@ def test_superlu_fallback_gives_the_same_derivatives(cantilever_plate, monkeypat
     assert zoned._pencil._solver is None
     for name, value in pardiso.items():
         np.testing.assert_allclose(superlu[name], value, rtol=1e-7, atol=1e-9 * np.abs(value).max(), err_msg=name)
+
+
+def test_adjoint_with_and_without_kept_factors_is_nelsons_transpose(cantilever_plate) -> None:
+    """The reverse product λ̄ᵀ dλ + Σ φ̄ᵀ dφ by every zone entry, on factors kept per mode and on one pencil
+    factored per mode for the seed alone, equals the seeds contracted with Nelson's Jacobian (whose entries
+    the Richardson test above checks) to 1e-10 of its largest entry; two seeds in turn on the kept factors."""
+    structure, zones, tip, lam = cantilever_plate
+    zoned = ZonedModes(structure, zones, 2, tip, n_modes=3)
+    inputs = (np.array([lam.A, 1.1 * lam.A]), np.array([lam.B] * 2), np.array([lam.D, 0.9 * lam.D]),
+              np.array([lam.transverse_shear] * 2), np.array([lam.mass_per_area, 1.2 * lam.mass_per_area]))
+    modes = zoned.solve(*inputs, derivatives=False)
+    nelson = zoned.differentiate(zoned.solve(*inputs, derivatives=False)).derivatives
+    rng = np.random.default_rng(5)
+    for _ in range(2):
+        omega2_bar, shapes_bar = rng.normal(size=3), rng.normal(size=(len(tip), 3))
+        kept = zoned.adjoint(modes, omega2_bar, shapes_bar)
+        single = zoned.adjoint(modes, omega2_bar, shapes_bar, keep=False)
+        for block in ("A", "B", "D", "H", "mass"):
+            reference = (np.tensordot(omega2_bar, nelson[f"domega2_d{block}"], axes=1)
+                         + np.tensordot(shapes_bar, nelson[f"dshapes_d{block}"], axes=2))
+            scale = np.abs(reference).max()
+            assert scale > 0, block
+            for value in (kept[block], single[block]):
+                assert np.abs(value - reference).max() <= 1e-10 * scale, block
