@@ -7,7 +7,8 @@ by its design variables, as SLSQP asks for them, in the mode the problem set up 
 time (``time.process_time``, all threads) beside wall. With ``--profile FILE`` the totals run under cProfile
 (stats written to FILE; the timings then include the profiler's overhead).
 
-Run: python benchmarks/tailoring_totals.py [--without free ...] [--profile FILE] [--repeats 1]; one JSON line.
+Run: python benchmarks/tailoring_totals.py [--without free ...] [--profile FILE] [--save FILE.npz] [--repeats 1];
+one JSON line.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "studies"))
 
+import numpy as np  # noqa: E402
 import openmdao.api as om  # noqa: E402
 import tailor_wing  # noqa: E402
 from openmdao.core.driver import Driver  # noqa: E402
@@ -49,15 +51,17 @@ def build(out: Path, without: list[str], mesh: str) -> tailor_wing.Pass:
     tailor_wing.build_design_problem = analysis_only
     try:
         masses = deck_masses(ZONES_TOML, out / "structure" / "masses", mesh)
-        return tailor_wing._optimise(args, load_config(ZONES_TOML), set(without), masses, out / "structure", None)
+        return tailor_wing._optimise(args, load_config(ZONES_TOML), set(without), masses, out / "structure", None,
+                                    factors={})  # the first pass: no mesh factors yet
     finally:
         tailor_wing.build_design_problem = study_build
 
 
-def timed(function) -> tuple[float, float]:
+def timed(function) -> tuple[object, float, float]:
+    """``function()``'s value, wall and process CPU time (s)."""
     wall, cpu = time.perf_counter(), time.process_time()
-    function()
-    return time.perf_counter() - wall, time.process_time() - cpu
+    value = function()
+    return value, time.perf_counter() - wall, time.process_time() - cpu
 
 
 def main() -> None:
@@ -66,24 +70,27 @@ def main() -> None:
     parser.add_argument("--mesh", default="coarse", choices=("coarse", "medium"))
     parser.add_argument("--repeats", type=int, default=1, help="new designs, each analysed and differentiated")
     parser.add_argument("--profile", type=Path, help="cProfile stats of the (last) totals to this file")
+    parser.add_argument("--save", type=Path, help="the (last) totals to this .npz, one array per response and "
+                        "design variable (to compare two versions of the code)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
-        wall, cpu = time.perf_counter(), time.process_time()
-        problem = build(Path(folder), args.without, args.mesh).problem
-        build_wall, build_cpu = time.perf_counter() - wall, time.process_time() - cpu
+        run, build_wall, build_cpu = timed(lambda: build(Path(folder), args.without, args.mesh))
+        problem = run.problem
         rows = []
         for repeat in range(args.repeats):
             name = "g.zone0.ply_thickness"
             problem.set_val(name, problem.get_val(name) * 1.01)
-            analysis = timed(problem.run_model)
+            analysis = timed(problem.run_model)[1:]
             profiler = cProfile.Profile() if args.profile and repeat == args.repeats - 1 else None
             if profiler is not None:
                 profiler.enable()
-            totals = timed(problem.compute_totals)
+            totals, *seconds = timed(problem.compute_totals)
             if profiler is not None:
                 profiler.disable()
                 profiler.dump_stats(args.profile)
-            rows.append((analysis, totals))
+            rows.append((analysis, seconds))
+        if args.save:
+            np.savez(args.save, **{f"{of}|{wrt}": value for (of, wrt), value in totals.items()})
     designvars, constraints = problem.driver._designvars, problem.driver._cons
     print(json.dumps({
         "case": "tailor_wing first pass", "without": args.without, "mesh": args.mesh, "mode": problem._mode,
