@@ -212,10 +212,10 @@ class TailoringGroup(om.Group):
         (n_checked n_zones: point-major, the reference case's points first, then each other case's),
         ``checks.buckling`` (n_checked × the zones with skin panels, ``checks.panel_zones``), ``checks.wrinkling``
         and ``checks.core_shear`` (n_checked × the sandwich zones, ``checks.sandwich_zones``: SandwichComp
-        ``checks.sandwich_{label}_z{z}``) and ``cap_checks.spar_cap`` (n_checked,; promoted from the group's
-        ``cap_checks``). The group's linear system is one assembled sparse Jacobian (DirectSolver, factored once
+        ``checks.sandwich_{label}_z{z}``) and ``cap_checks.spar_cap`` (n_checked,), promoted from the group's
+        ``cap_checks``. The group's linear system is one assembled sparse Jacobian (DirectSolver, factored once
         per linearisation: the checks are feed-forward), so that each right-hand side of the totals crosses its
-        some 700 components in one sparse solve."""
+        components (the sizing study's: 16 points × 51) in one sparse solve."""
         sources = [("trim", "", checks)] + [(f"trim_{case.name}", f"{case.name}_", case.checks)
                                             for case in data.mass_cases if case.checks is not None]
         group = self.add_subsystem("checks", om.Group(), promotes_outputs=["cap_checks.spar_cap"])
