@@ -25,10 +25,11 @@ Load cases: each mass case's for its mass in the design's deck, as ``aerotailor 
 load factors grow with the mass): the first pass for the G18 deck's masses, each further pass (at most
 ``--passes``) from the last optimum for the masses of its final.toml, until the two agree within
 ``MASS_TOLERANCE`` and final.toml's ultimate-load indices on the ``--check-mesh`` (medium) mesh, as
-``aerotailor check`` computes them, are all at most 1. The ultimate-load indices are kept ``INDEX_RESERVE`` below 1
-and each zone's index entries below that over its mesh factor: the largest ratio of a zone's index on the finer
-mesh to that on the study's, measured on each pass's final.toml (at least 1; the next pass is sized for it: a
-zeroth-order multi-fidelity correction, the study's mesh the low fidelity). The rounded design (plies up to whole
+``aerotailor check`` computes them, are all at most 1 or the pass was sized for them (no mesh factor grew by more
+than ``FACTOR_TOLERANCE``). The ultimate-load indices are kept ``INDEX_RESERVE`` below 1 and each zone's index
+entries below that over its mesh factor: the largest ratio of a zone's index on the finer mesh to the study
+model's at the same rounded design, measured on each pass's final.toml (at least 1; the next pass is sized for
+it: a zeroth-order multi-fidelity correction, the study's model the low fidelity). The rounded design (plies up to whole
 cured plies, cores to whole millimetres, caps to 0.1 mm) loses the balance and moves the indices: its ply angles are
 re-optimised at its fixed plies and caps (the mass held; SLSQP's least step to the constraints) and final.toml
 takes them where they violate less. The control
@@ -75,6 +76,7 @@ MASS_TOLERANCE = 0.5  # kg: final.toml's deck masses and those its load cases we
 MAX_PASSES = 4  # default --passes: optimisations, each from the last optimum for its final.toml's masses and the
 # mesh factors of its final.toml
 CHECK_MESH = "medium"  # default --check-mesh: the mesh on which each pass's final.toml's indices are checked
+FACTOR_TOLERANCE = 0.005  # the mesh factors have settled when none grew by more than this in a pass
 MESH_CHECKS = {"strength": "strength", "buckling": "buckling", "wrinkling": "wrinkling", "core_shear": "core_shear",
                "spar_cap": "strength"}  # each study check's rows in `aerotailor check` (the caps: zone spar_cap)
 ACTIVE = 1e-3  # a constraint is active within this fraction of its limit's scale
@@ -186,18 +188,32 @@ def _design(problem, data) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarr
             problem.get_val("g.caps.thickness", units="m").copy())
 
 
+def _check_zones(data) -> dict[str, list[str]]:
+    """Per study check (CHECKS) the zone of each of a checked point's entries."""
+    return {"strength": list(data.zone_names),
+            "buckling": [data.zone_names[z] for z in data.checks.panel_zones],
+            "wrinkling": [data.zone_names[z] for z in data.checks.sandwich_zones],
+            "core_shear": [data.zone_names[z] for z in data.checks.sandwich_zones],
+            "spar_cap": ["spar_cap"]}
+
+
 def entry_factors(data, factors: dict[str, float]) -> dict[str, np.ndarray]:
     """Per study check (CHECKS) the mesh factor of each of its entries (checked point-major, as the group gathers
     them): ``factors`` {"check/zone": factor} (:func:`mesh_factors`; 1 where absent)."""
     n_points = len(data.checks.points) + sum(len(case.checks.points) for case in data.mass_cases
                                              if case.checks is not None)
-    zones = {"strength": list(data.zone_names),
-             "buckling": [data.zone_names[z] for z in data.checks.panel_zones],
-             "wrinkling": [data.zone_names[z] for z in data.checks.sandwich_zones],
-             "core_shear": [data.zone_names[z] for z in data.checks.sandwich_zones],
-             "spar_cap": ["spar_cap"]}
     return {name: np.tile([factors.get(f"{MESH_CHECKS[name]}/{zone}", 1.0) for zone in names], n_points)
-            for name, names in zones.items()}
+            for name, names in _check_zones(data).items()}
+
+
+def study_indices(problem, data) -> dict[str, float]:
+    """The study model's largest index of each check and zone over its checked points, keyed as
+    :func:`mesh_indices`."""
+    out = {}
+    for name, names in _check_zones(data).items():
+        largest = problem.get_val(CHECKS[name]).reshape(-1, len(names)).max(axis=0)
+        out.update({f"{MESH_CHECKS[name]}/{zone}": float(v) for zone, v in zip(names, largest, strict=True)})
+    return out
 
 
 def mesh_indices(config_path: Path, mesh: str, out: Path) -> dict[str, float]:
@@ -217,8 +233,9 @@ def mesh_indices(config_path: Path, mesh: str, out: Path) -> dict[str, float]:
 
 
 def mesh_factors(coarse: dict[str, float], fine: dict[str, float], factors: dict[str, float]) -> dict[str, float]:
-    """The mesh factors of each check and zone: the finer mesh's index over the study mesh's (at least 1: the
-    study's indices are not relaxed where the finer mesh gives less), the largest of ``factors``' and these."""
+    """The mesh factors of each check and zone: the finer mesh's index (``fine``, the check's) over the study
+    model's (``coarse``, :func:`study_indices` of the same design; at least 1: the study's indices are not relaxed
+    where the finer mesh gives less), the largest of ``factors``' and these."""
     out = dict(factors)
     for key, value in fine.items():
         if key in coarse and coarse[key] > 0 and np.isfinite(value) and np.isfinite(coarse[key]):
@@ -511,6 +528,7 @@ def main() -> None:
         _, rounded, rounded_caps = final_override(config, thickness, angle, data.zone_names, caps)
         _set_design(problem, data, rounded, angle, rounded_caps)  # the override's mass (exact in the design model)
         problem.run_model()
+        rounded_indices = study_indices(problem, data)
         mass_change = float(problem.get_val("g.mass.structural_mass", units="kg")[0]) - baseline["objective"]
         text, _, _ = final_override(config, thickness, angle, data.zone_names, caps, mass_change)
         (args.out / "final.toml").write_text(text)
@@ -520,19 +538,19 @@ def main() -> None:
                        "objective_kg": run.final["objective"], "iterations": _iterations(problem),
                        "message": str((problem.driver._scipy_optimize_result or {}).get("message", ""))})
         start, used = (thickness, angle, caps), factors
-        cleared = True
-        if check_mesh is not None:  # final.toml's indices on both meshes: the next pass sized for their ratio
-            checked = args.out / "final_toml" / "mesh_check"
-            coarse = mesh_indices(args.out / "final.toml", args.mesh, checked / args.mesh)
-            fine = mesh_indices(args.out / "final.toml", check_mesh, checked / check_mesh)
+        sized = True
+        if check_mesh is not None:  # final.toml's indices on the finer mesh: the next pass sized for their ratio
+            fine = mesh_indices(args.out / "final.toml", check_mesh, args.out / "final_toml" / "mesh_check")
             cleared = all(value <= 1.0 for value in fine.values())
-            factors = mesh_factors(coarse, fine, factors)
+            factors = mesh_factors(rounded_indices, fine, factors)
+            sized = cleared or all(factors[k] <= (1.0 + FACTOR_TOLERANCE) * used.get(k, 1.0) for k in factors)
             passes[-1]["mesh_check"] = {"mesh": check_mesh, "cleared": cleared, "indices": fine,
-                                        "study_mesh_indices": coarse, "factors_used": used,
-                                        "factors_after": factors}
+                                        "study_indices": rounded_indices, "factors_used": used,
+                                        "factors_after": factors, "sized": sized}
             print(f"pass {number}: final.toml on the {check_mesh} mesh: largest index {max(fine.values()):.4f} "
-                  f"({max(fine, key=fine.get)}), {'cleared' if cleared else 'not cleared'}", flush=True)
-        converged = max(abs(rounded_masses[k] - masses[k]) for k in masses) <= MASS_TOLERANCE and cleared
+                  f"({max(fine, key=fine.get)}), {'cleared' if cleared else 'not cleared'}; the mesh factors "
+                  f"{'held' if sized else 'grew'}", flush=True)
+        converged = max(abs(rounded_masses[k] - masses[k]) for k in masses) <= MASS_TOLERANCE and sized
         if converged or run.failure is not None:
             break
         masses = rounded_masses
