@@ -518,8 +518,9 @@ def main() -> None:
     else:
         start, masses, factors = _earlier(args.start)
     check_mesh = None if args.check_mesh == "none" or args.check_mesh == args.mesh else args.check_mesh
-    passes, runs, baseline = [], [], None
+    passes, counts, history, baseline, run = [], [], [], None, None
     for number in range(1, max(args.passes, 1) + 1):
+        run = problem = data = None  # the last pass's problem released before the next is built (4-5 GB each)
         run = _optimise(args, config, skip, masses, args.out / ("structure" if number == 1 else f"pass{number}"),
                         start, factors, baseline=baseline is None)
         baseline = run.initial if baseline is None else baseline  # the G18's laminates: every pass builds on them
@@ -533,7 +534,9 @@ def main() -> None:
         text, _, _ = final_override(config, thickness, angle, data.zone_names, caps, mass_change)
         (args.out / "final.toml").write_text(text)
         rounded_masses = deck_masses(args.out / "final.toml", args.out / "final_toml" / "masses", args.mesh)
-        runs.append(run)
+        result = problem.driver.result
+        counts.append((int(result.model_evals), int(result.deriv_evals), float(result.runtime)))
+        history += run.history.values
         passes.append({"load_case_masses_kg": masses, "final_toml_masses_kg": rounded_masses,
                        "objective_kg": run.final["objective"], "iterations": _iterations(problem),
                        "message": str((problem.driver._scipy_optimize_result or {}).get("message", ""))})
@@ -569,7 +572,7 @@ def main() -> None:
         angle = _design(repair.problem, repair.data)[1]
         text, _, _ = final_override(config, thickness, angle, data.zone_names, caps, mass_change)
         (args.out / "final.toml").write_text(text)
-    run = runs[-1]
+    repair = None  # released before final.toml's model is built
     problem, data, names, n_level, state = run.problem, run.data, run.names, run.n_level, run.state
     outcome = problem.driver.result
     scipy_result = problem.driver._scipy_optimize_result or {}  # SciPy's OptimizeResult (a dict)
@@ -585,12 +588,10 @@ def main() -> None:
     runtime = time.perf_counter() - clock
     message = str(scipy_result.get("message", outcome.exit_status)) if run.failure is None else \
         f"stopped: {run.failure}"
-    history = [v for r in runs for v in r.history.values]
     optimizer = {"success": bool(outcome.success) and run.failure is None, "message": message,
                  "iterations": sum(p["iterations"] for p in passes), "passes": passes,
-                 "model_evaluations": sum(int(r.problem.driver.result.model_evals) for r in runs),
-                 "derivative_evaluations": sum(int(r.problem.driver.result.deriv_evals) for r in runs),
-                 "driver_runtime_s": round(sum(float(r.problem.driver.result.runtime) for r in runs), 1),
+                 "model_evaluations": sum(c[0] for c in counts), "derivative_evaluations": sum(c[1] for c in counts),
+                 "driver_runtime_s": round(sum(c[2] for c in counts), 1),
                  "study_runtime_s": round(runtime, 1), "derivative_mode": problem._mode,
                  "n_design_variables": int(sum(m["size"] for m in problem.driver._designvars.values())),
                  "n_constraints": int(sum(m["size"] for m in problem.driver._cons.values()))}
