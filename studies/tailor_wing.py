@@ -518,7 +518,7 @@ def main() -> None:
     else:
         start, masses, factors = _earlier(args.start)
     check_mesh = None if args.check_mesh == "none" or args.check_mesh == args.mesh else args.check_mesh
-    passes, counts, history, baseline, run = [], [], [], None, None
+    passes, counts, history, baseline = [], [], [], None
     for number in range(1, max(args.passes, 1) + 1):
         run = problem = data = None  # the last pass's problem released before the next is built (4-5 GB each)
         run = _optimise(args, config, skip, masses, args.out / ("structure" if number == 1 else f"pass{number}"),
