@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 
 from aerotailor import InputError
 from aerotailor.cli import main
+from aerotailor.cli.speeds import MAX_SPEEDS, parse_speeds
 from aerotailor.glider.config import default_tables, load_config
-from aerotailor.glider.sweep import MAX_SPEEDS, parse_speeds
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND, FlightCondition
+from aerotailor.cli.speeds import parse_speeds
 from aerotailor.errors import InputError
 from aerotailor.glider.model import build_glider, model_summary
-from aerotailor.glider.sweep import parse_speeds
 from aerotailor.post.files import write_json
 from aerotailor.post.glider_plots import write_glider_pictures
 

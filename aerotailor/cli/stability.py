@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 
 from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND
+from aerotailor.cli.speeds import parse_speeds
 from aerotailor.errors import InputError
 from aerotailor.glider import stability as st
 from aerotailor.glider.config import load_config
 from aerotailor.glider.effectiveness import EFFECTIVENESS_COLUMNS, aileron_effectiveness
-from aerotailor.glider.sweep import parse_speeds
 
 LATTICE_DENSITIES = (1.0, 1.5, 2.0)  # --lattice-convergence: box density factors (641, 1464, 2516 boxes on the G18)
 

@@ -9,7 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND, FlightCondition
 from aerotailor.cli import paused_collector
+from aerotailor.cli.speeds import parse_speeds
 from aerotailor.errors import InputError
 from aerotailor.post.beside import Prepared
 
@@ -33,6 +35,12 @@ def run(args: argparse.Namespace) -> None:
         raise InputError(f"--nz {args.nz}: the load factor must be finite")
     if args.modes < 1:
         raise InputError(f"--modes {args.modes}: the number of elastic modes must be >= 1")
+    case = args.mass_case or "reference"
+    flights = [FlightCondition.from_kmh(v, args.nz, case) for v in parse_speeds(args.speeds)]
+    fastest = max(flights, key=lambda f: f.mach)
+    if fastest.mach >= 1.0:
+        raise InputError(f"--speeds {args.speeds}: {fastest.speed_kmh:g} km/h is Mach {fastest.mach:.2f} in sea-level "
+                         f"air; the lattice is subsonic (speeds below {SEA_LEVEL_SPEED_OF_SOUND / KMH:.0f} km/h)")
     # the figures' process, forked first (before the command starts threads, and while this process is small: the
     # pages it shares copy-on-write with the figures' are few), imports matplotlib and meshio on the other core
     # while this one imports the trim's modules and computes
@@ -40,27 +48,21 @@ def run(args: argparse.Namespace) -> None:
     try:
         with paused_collector():
             import_module("aerotailor.glider.sweep")
-        _sweep(args, figures)
+        _sweep(args, flights, figures)
     finally:
         figures.close()  # (after a failure here: the figures' process ended)
 
 
-def _sweep(args: argparse.Namespace, figures: Prepared) -> None:
-    from aerotailor.aeroelastic.flight import KMH, SEA_LEVEL_SPEED_OF_SOUND, FlightCondition
+def _sweep(args: argparse.Namespace, flights: list[FlightCondition], figures: Prepared) -> None:
     from aerotailor.glider.envelope import check_strict, describe, flag_rows, flag_warnings
     from aerotailor.glider.lifting_surface import wing_planform
     from aerotailor.glider.model import build_glider
-    from aerotailor.glider.sweep import COLUMNS, DIVERGENCE_KIND, mode_convergence, parse_speeds, trim_sweep
+    from aerotailor.glider.sweep import COLUMNS, DIVERGENCE_KIND, mode_convergence, trim_sweep
     from aerotailor.glider.trim_model import build_trim_model
     from aerotailor.post.files import write_csv, write_json
     from aerotailor.post.trim_files import write_trim_figures
 
-    case = args.mass_case or "reference"
-    flights = [FlightCondition.from_kmh(v, args.nz, case) for v in parse_speeds(args.speeds)]
-    fastest = max(flights, key=lambda f: f.mach)
-    if fastest.mach >= 1.0:
-        raise InputError(f"--speeds {args.speeds}: {fastest.speed_kmh:g} km/h is Mach {fastest.mach:.2f} in sea-level "
-                         f"air; the lattice is subsonic (speeds below {SEA_LEVEL_SPEED_OF_SOUND / KMH:.0f} km/h)")
+    case = flights[0].mass_case
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     models = (args.only,) if args.only else ("elastic", "rigid")
