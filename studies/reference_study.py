@@ -38,13 +38,14 @@ from aerotailor.aero.gaf import force_points
 from aerotailor.aero.spline import spline_dofs
 from aerotailor.aero.vlm import aic
 from aerotailor.aeroelastic.flight import SEA_LEVEL_SPEED_OF_SOUND, FlightCondition, G, pitch_rate_hat
+from aerotailor.cli.speeds import parse_speeds
 from aerotailor.glider.config import default_tables
 from aerotailor.glider.lattice import glider_lattice
 from aerotailor.glider.lifting_surface import wing_planform, wing_surface
 from aerotailor.glider.model import build_glider
 from aerotailor.glider.normalwash import camber_and_twist, control_rotation
 from aerotailor.glider.splines import glider_splines
-from aerotailor.glider.sweep import direct_sweep, parse_speeds, sweep
+from aerotailor.glider.sweep import direct_sweep, sweep
 from aerotailor.glider.tailoring import TailoringData, build_tailoring_data
 from aerotailor.glider.trim_model import _rib_pairs, build_trim_model
 from aerotailor.post.files import save_figure, write_csv, write_json, write_text
