@@ -60,7 +60,9 @@ class TailoringGroup(om.Group):
     q_req/q_D − 1 and ``divergence.inverse_pressure``; each ≤ 0 when clear. With the direct trim the chain is
     the sub-problem ``stability`` (an om.SubmodelComp whose partials are its reverse totals): ``flutter.ks`` and
     ``divergence.margin`` are its outputs promoted under those names, ``flutter.damping`` and
-    ``divergence.inverse_pressure`` its problem's (``stability.problem``).
+    ``divergence.inverse_pressure`` its problem's (``stability.problem``); per other mass case of
+    ``stability_cases`` the flutter alone as ``stability_{case}`` (``flutter_{case}.ks``: the same terms on the
+    symmetric modes of that case's mass matrix, the zone bases and K shared).
 
     ``effectiveness`` (:class:`~aerotailor.aeroelastic.effectiveness.RollDesign`, from
     :func:`~aerotailor.glider.effectiveness.roll_design` on the same locked-hinge glider and zones in the order of
@@ -84,6 +86,9 @@ class TailoringGroup(om.Group):
                              desc="the roll-rate effectiveness' design model (None: without it)")
         self.options.declare("free", default=None, types=ControlsFreeTerms, allow_none=True, recordable=False,
                              desc="the controls-free flutter and roll-rate terms (None: without them)")
+        self.options.declare("stability_cases", default=(), types=tuple,
+                             desc="the other mass cases (of data.mass_cases) whose controls-fixed flutter the "
+                                  "group holds too (flutter_{case}.ks; the direct trim's)")
 
     def setup(self) -> None:
         data: TailoringData = self.options["data"]
@@ -316,11 +321,20 @@ class TailoringGroup(om.Group):
     def _stability(self, data: TailoringData, terms: StabilityTerms, add_modes: bool) -> None:
         """ModalComp (unless the modal trim has it) → OscillatoryGAFComp on the spline rows (W(k) and W0 in one
         stack) → FlutterComp on Q_hh(k), DivergenceComp on the steady Q_hh; with ``add_modes`` (the direct trim) the
-        chain as the sub-problem ``stability`` (:meth:`_reverse_chain`)."""
+        chain as the sub-problem ``stability``, and ``stability_{case}`` (FlutterComp ``flutter_{case}``) of each
+        other mass case of ``stability_cases`` on its modes (:meth:`_reverse_chain`)."""
+        cases = {case.name: case for case in data.mass_cases}
+        unknown = sorted(set(self.options["stability_cases"]) - set(cases))
+        if unknown or (self.options["stability_cases"] and not add_modes):
+            raise ValueError(f"TailoringGroup: stability_cases {unknown or list(self.options['stability_cases'])}: "
+                             f"the direct trim's other mass cases {sorted(cases)} alone")
         if not add_modes:
             _flutter_chain(self, data.zoned.n_modes, terms, terms.work, "", data.n_spline, divergence=True)
             return
         self._reverse_chain("stability", data.zoned, terms, terms.work, "", data.n_spline, divergence=True)
+        for name in self.options["stability_cases"]:  # the same lattice, the case's M (divergence: mass-free)
+            self._reverse_chain(f"stability_{name}", cases[name].direct.zoned, terms, terms.work[:terms.n_k],
+                                f"_{name}", data.n_spline, divergence=False)
 
     def _reverse_chain(self, name: str, zoned, terms: StabilityTerms, work: np.ndarray, suffix: str,
                        spline_rows: int | None, divergence: bool) -> None:

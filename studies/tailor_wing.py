@@ -14,9 +14,9 @@ skin zone and the spar caps' KS strain index ≤ 1; |tip deflection| at every li
 |twist at 86 % span| in level flight at 150 km/h and V_D ≤ ``twist86_deg``; the elevator within its travel in level
 flight and the manoeuvres of the reference mass case (the gust cases are not trimmed by the pilot); flutter free (KS
 of the PK dampings ≤ 0) to 1.2 V_D, controls fixed and free (each control surface on its circuit spring, the PK on
-30 elastic modes of the whole structure), and the divergence dynamic pressure above that of 1.2 V_D, the reference
-mass case; the aileron's roll-rate ratio at V_D (elastic over rigid, controls fixed and free) ≥
-``roll_rate_ratio_min``.
+30 elastic modes of the whole structure), every mass case, and the divergence dynamic pressure above that of 1.2 V_D
+(a static instability: the mass does not enter it); the aileron's roll-rate ratio at V_D (elastic over rigid,
+controls fixed and free) ≥ ``roll_rate_ratio_min``.
 Manufacturing: every ply at least one cured ply of its material thick (at most four), angles within ±90°; a
 sandwich core (a ply softer than ``CORE_MODULUS``: a foam) between ``CORE_MM`` thick, its angle not designed (an
 isotropic foam's stiffness does not depend on it); the caps between ``CAP_MM``; and with ``wing.skin_balanced``
@@ -34,8 +34,7 @@ cured plies, cores to whole millimetres, caps to 0.1 mm) loses the balance and m
 re-optimised at its fixed plies and caps (the mass held; SLSQP's least step to the constraints) and final.toml
 takes them where they violate less. The control
 circuits of ``tailor_wing_zones.toml`` (the design's requirement on them) go into final.toml with the laminates.
-Not in the loop: the other mass cases' flutter, the twist between 150 km/h and V_D (``aerotailor check`` has
-them).
+Not in the loop: the twist between 150 km/h and V_D (``aerotailor check`` has it).
 
 Writes results.json (``initial``, ``final`` with ``constraints`` {name: value, limit, active} and ``active``, the
 active set), ``final.toml`` (a config override: the optimum's plies rounded up to whole cured plies, each core up to
@@ -56,7 +55,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 from openmdao.recorders.case_recorder import CaseRecorder
-from tailoring_setup import ZONES_TOML, build_design_problem, deck_masses
+from tailoring_setup import MASS_CASE, ZONES_TOML, build_design_problem, deck_masses
 
 from aerotailor.errors import InputError
 from aerotailor.glider.config import load_config
@@ -165,12 +164,17 @@ def _constraints(problem, data, n_level: int, limits, elevator: tuple[float, flo
     if effectiveness:  # ratio ≥ its minimum, as −ratio ≤ −minimum
         entry("roll_rate_ratio_negated", -problem.get_val("g.effectiveness.roll_rate_ratio")[0],
               -limits.roll_rate_ratio_min, limits.roll_rate_ratio_min)
+    others = [case.name for case in data.mass_cases]
     if stability:
         entry("flutter_ks", problem.get_val("g.flutter.ks")[0], 0.0, 1.0)
+        for case in others:
+            entry(f"flutter_{case}_ks", problem.get_val(f"g.flutter_{case}.ks")[0], 0.0, 1.0)
         entry("divergence_margin", problem.get_val("g.divergence.margin")[0], 0.0, 1.0)
     if "free" in _controls(skip):
         if stability:
             entry("flutter_free_ks", problem.get_val("g.flutter_free.ks")[0], 0.0, 1.0)
+            for case in others:
+                entry(f"flutter_free_{case}_ks", problem.get_val(f"g.flutter_free_{case}.ks")[0], 0.0, 1.0)
         if effectiveness:
             entry("roll_rate_ratio_free_negated", -problem.get_val("g.effectiveness_free.roll_rate_ratio")[0],
                   -limits.roll_rate_ratio_min, limits.roll_rate_ratio_min)
@@ -343,9 +347,11 @@ def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
     SLSQP then takes the least step to the constraints, the repair of a rounded design); ``baseline``: the state at
     the G18's laminates analysed first (``initial``; otherwise None)."""
     driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=args.maxiter, tol=TOLERANCE, disp=True)
+    others = tuple(case.name for case in config.mass_cases if case.name != MASS_CASE)  # their flutter too
     problem, data, names, n_level = build_design_problem(out, args.mesh, driver, "stability" not in skip,
                                                          effectiveness="effectiveness" not in skip, masses=masses,
-                                                         controls=_controls(skip))
+                                                         controls=_controls(skip), stability_mass_cases=others,
+                                                         free_mass_cases=others)
     model = problem.model
     limits, envelope = config.limits, config.envelope
     manoeuvres = list(range(n_level)) + [n_level + k for k, name in enumerate(names[n_level:])
@@ -389,13 +395,15 @@ def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
     model.add_constraint("g.trim.elevator", indices=manoeuvres, lower=envelope.elevator_deg[0],
                          upper=envelope.elevator_deg[1], ref=10.0, units="deg")
     if "stability" not in skip:
-        model.add_constraint("g.flutter.ks", upper=0.0, ref=0.01)
+        for suffix in ("", *(f"_{case}" for case in others)):
+            model.add_constraint(f"g.flutter{suffix}.ks", upper=0.0, ref=0.01)
         model.add_constraint("g.divergence.margin", upper=0.0)
     if "effectiveness" not in skip:
         model.add_constraint("g.effectiveness.roll_rate_ratio", lower=limits.roll_rate_ratio_min)
     if "free" in _controls(skip):
         if "stability" not in skip:
-            model.add_constraint("g.flutter_free.ks", upper=0.0, ref=0.01)
+            for suffix in ("", *(f"_{case}" for case in others)):
+                model.add_constraint(f"g.flutter_free{suffix}.ks", upper=0.0, ref=0.01)
         if "effectiveness" not in skip:
             model.add_constraint("g.effectiveness_free.roll_rate_ratio", lower=limits.roll_rate_ratio_min)
 

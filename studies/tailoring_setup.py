@@ -92,7 +92,7 @@ def build_design_problem(out: Path, mesh: str = "coarse", driver=None, stability
                          cap_stations: bool = True, mass_cases: tuple[str, ...] | None = None,
                          structure_zones: tuple[str, ...] = STRUCTURE_ZONES,
                          masses: dict[str, float] | None = None, controls: tuple[str, ...] = ("fixed",),
-                         free_mass_cases: tuple[str, ...] = (),
+                         free_mass_cases: tuple[str, ...] = (), stability_mass_cases: tuple[str, ...] = (),
                          free_modes: int = FREE_MODES) -> tuple[om.Problem, object, list, int]:
     """The sizing problem with the group as ``g``; the data, the flight points' names and the number of
     level-flight points (the load cases follow them, every one checked), both of the reference mass case; every
@@ -107,7 +107,9 @@ def build_design_problem(out: Path, mesh: str = "coarse", driver=None, stability
     ``controls``: the settings whose ``stability`` and ``effectiveness`` constraints the problem holds, "fixed"
     (hinges locked: ``flutter``, ``divergence``, ``effectiveness``) and "free" (each control surface on its circuit
     spring: ``flutter_free``, ``effectiveness_free``, the PK on ``free_modes`` elastic modes of the whole structure
-    at the same speeds and ρ_KS; ``flutter_free_{case}`` for each of ``free_mass_cases``)."""
+    at the same speeds and ρ_KS; ``flutter_free_{case}`` for each of ``free_mass_cases``);
+    ``stability_mass_cases``: the other mass cases whose controls-fixed flutter the problem holds as well
+    (``flutter_{case}``)."""
     from aerotailor.glider.effectiveness import roll_design
 
     unknown = sorted(set(controls) - {"fixed", "free"})
@@ -143,7 +145,8 @@ def build_design_problem(out: Path, mesh: str = "coarse", driver=None, stability
                                 flutter=stability, roll_speed_kmh=v_d if effectiveness else None,
                                 mass_cases=tuple(free_mass_cases) if stability else ())
     problem = om.Problem(reports=False)
-    problem.model.add_subsystem("g", TailoringGroup(data=data, stability=terms, effectiveness=roll, free=free))
+    problem.model.add_subsystem("g", TailoringGroup(data=data, stability=terms, effectiveness=roll, free=free,
+                                                    stability_cases=tuple(stability_mass_cases) if terms else ()))
     if driver is not None:
         problem.driver = driver
     return problem, data, names, n_level
