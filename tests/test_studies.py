@@ -155,7 +155,8 @@ def test_tailor_wing_default(tmp_path) -> None:
         for name, entry in data[state]["constraints"].items():
             assert set(entry) == {"value", "limit", "active"}, name
     assert {"strength", "buckling", "spar_cap", "tip_deflection_mm", "twist86_deg", "flutter_ks",
-            "divergence_margin"} <= set(data["final"]["constraints"])
+            "flutter_maximum_ks", "flutter_empty_ks", "flutter_free_ks", "flutter_free_maximum_ks",
+            "flutter_free_empty_ks", "divergence_margin"} <= set(data["final"]["constraints"])
     rows = _trim_rows(tmp_path / "final.toml", tmp_path / "trim")
     assert float(rows[0]["tip_deflection_mm"]) == pytest.approx(data["final_toml"]["tip_deflection_mm"][0], rel=1e-6)
     assert float(rows[0]["twist86_deg"]) == pytest.approx(data["final_toml"]["twist86_deg"][0], rel=1e-6, abs=1e-9)
