@@ -15,7 +15,8 @@ skin zone and the spar caps' KS strain index ≤ 1; |tip deflection| at every li
 flight and the manoeuvres of the reference mass case (the gust cases are not trimmed by the pilot); flutter free (KS
 of the PK dampings ≤ 0) to 1.2 V_D, controls fixed and free (each control surface on its circuit spring, the PK on
 30 elastic modes of the whole structure), every mass case, and the divergence dynamic pressure above that of 1.2 V_D
-(a static instability: the mass does not enter it); the aileron's roll-rate ratio at V_D (elastic over rigid,
+on the reference mass case (the mass enters only through the mean axes: ``aerotailor check`` finds the other cases'
+within 2 %, docs/validation.md §17.3); the aileron's roll-rate ratio at V_D (elastic over rigid,
 controls fixed and free) ≥ ``roll_rate_ratio_min``.
 Manufacturing: every ply at least one cured ply of its material thick (at most four), angles within ±90°; a
 sandwich core (a ply softer than ``CORE_MODULUS``: a foam) between ``CORE_MM`` thick, its angle not designed (an
