@@ -254,12 +254,13 @@ class TailoringGroup(om.Group):
 
         for z, stacking in enumerate(data.stackings):
             elements = checks.zone_elements[z]
-            strength = at + group.add_subsystem(
+            name = group.add_subsystem(
                 f"strength_{label}_z{z}", StrengthComp(stacking=stacking, allowables=checks.allowables[z],
                                                        num_elements=len(elements), load_factor=factor)).name
+            strength = at + name
             self._strains(trim, (f"{strength}.membrane_strain", f"{strength}.curvature"), columns(elements, 3, 3 * n_e))
             self._plies(z, strength)
-            group.connect(f"strength_{label}_z{z}.failure", f"strength_{c * n_zones + z}")
+            group.connect(f"{name}.failure", f"strength_{c * n_zones + z}")
         for k, z in enumerate(checks.sandwich_zones):  # face wrinkling and core shear of the sandwich skins
             core, allowables = checks.cores[z]
             elements = checks.zone_elements[z]
