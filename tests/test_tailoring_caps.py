@@ -99,9 +99,13 @@ def test_section_partials() -> None:
 def test_cap_totals_against_finite_differences(tmp_path) -> None:
     """d(laminate and cap mass, aircraft mass, tip deflection, twist86, strength, buckling and cap indices,
     root bending, flutter KS, divergence margin, roll-rate ratio)/d(the caps' thickness at each station) through
-    the direct trim, the symmetric modes and the roll design on the cap zones, against central differences
-    (relative steps 1e-3, 2e-3), to 1e-5 of each block's largest entry plus twice the differences' error
-    estimate."""
+    the direct trim, the symmetric modes and the roll design on the cap zones, against central differences as
+    Richardson extrapolations R(h) = (4 D(h) − D(2h))/3 at h = 1e-2 relative, estimate |R(h) − R(h/2)|, with
+    the eigen solver's residual at 1e-13 (as test_tailoring_group_totals), to 1e-5 of each block's largest
+    entry plus twice the estimate. The step: the trim's rounding, ~6e-11 of the root bending, over the tip
+    station's step (its 1 mm cap) grows as 1/h, 3e-5 of the block at 1e-3; D(h) of the stability outputs
+    carries an h² truncation of 1.3e-5 of the block at 1e-2 (the divergence margin by station 2), and at the
+    tailoring's residual 1e-10 the margin jumps by 2.5e-9 between steps (validation §9)."""
     from aerotailor.components.tailoring_group import TailoringGroup
     from aerotailor.glider.effectiveness import roll_design
 
@@ -118,9 +122,10 @@ def test_cap_totals_against_finite_differences(tmp_path) -> None:
                "g.flutter.ks", "g.divergence.margin", "g.effectiveness.roll_rate_ratio")
     name = "g.caps.thickness"
     analytic = p.compute_totals(of=list(outputs), wrt=[name])
-    base = p.get_val(name)
+    base = p.get_val(name).copy()
+    data.zoned.tolerance = 1e-13
     for i in range(data.caps.n_stations):
-        reference, estimate = reference_derivative(p, name, i, outputs, tuple(h * base[i] for h in (1e-3, 2e-3)))
+        reference, estimate = reference_derivative(p, name, i, outputs, tuple(h * base[i] for h in (5e-3, 1e-2, 2e-2)))
         for o in outputs:
             scale = np.abs(analytic[o, name]).max()
             assert scale > 0, o
