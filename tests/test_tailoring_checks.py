@@ -119,11 +119,13 @@ def test_load_factor_scales_the_strains() -> None:
     np.testing.assert_allclose(values[0], values[1], rtol=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="the reference, not the derivative: zone 11's strength index (0.16, KS over "
-                   "maximum-strain ratios with kinks where a ply strain crosses zero) has a kink 0.265° below the "
-                   "baseline angle, inside the 0.5-2° steps (Richardson there off by 3-5e-7 against 6.9e-10 allowed), "
-                   "and the trim's rounding (5e-10 of each output, SuperLU as PARDISO) leaves steps that stay off it "
-                   "4-8e-4 of the derivatives; the strains' totals match Richardson to 6.4e-7 (validation §20)")
+@pytest.mark.xfail(strict=True, reason="the reference, not the derivative: zone 11's strength index (0.16, a KS over "
+                   "maximum-strain ratios, which kink where a ply strain crosses zero) is not differentiable at 15 "
+                   "angles within ±2° of the baseline, the nearest 0.046° below it (the total derivative, 2.17e-5 per "
+                   "degree, jumps by 3.0e-7 there); the 0.5-2° steps straddle four to fifteen of them (R(1°) off by "
+                   "2.3e-2 of the block against 1e-5 allowed), and steps of 0.005-0.04° that stay off them meet the "
+                   "outputs' rounding (~1e-9 of each index): off by 4e-6 to 2e-3; at fixed strains D(0.01°) is the "
+                   "analytic value to 2e-7 (validation §20)")
 def test_check_totals_against_finite_differences(problem) -> None:
     """d(strength, buckling, spar-cap indices)/d(zone 0's ply thicknesses, zone 11's first ply angle): the
     direct trim's strain rows and their design derivatives, the panel loads' A, B terms and the checks' own
