@@ -139,12 +139,13 @@ def test_tailoring_group_totals(tmp_path) -> None:
     the whole gradient for divergence.margin, whose angle derivatives are 1e-4 of its thickness derivatives
     and sums of cancelling terms (zone 2's second angle: the Q_hh derivatives, analytic against differences
     to 4e-6 of their largest, give dμ to 6e-5 of its block). The differences run on the same model with the
-    eigen solver's residual at 1e-13 instead of the tailoring's 1e-10: at 1e-10 the mode shapes carry noise of
+    eigen solver's residual at 1e-14 instead of the tailoring's 1e-10: at 1e-10 the mode shapes carry noise of
     ~1e-10 that the step of 2e-7 m turns into 2e-4 in d margin / d t (zone 1's first ply: differences
     4.83696 at h = 1e-3, 4.83715 at 1e-2, 4.84023 at 1e-4 against the analytic 4.83719, while their estimate
-    |D(h) − D(2h)| happened to be 3e-5); at 1e-13 they agree with the analytic value to 5e-6 at h = 1e-3 and
-    3e-3, and the analytic value itself moves by 1e-7. The reverse mode's totals (the adjoint mode
-    derivatives) equal the forward ones to 1e-10."""
+    |D(h) − D(2h)| happened to be 3e-5); at 1e-13 flutter.ks still moves by up to 1e-10 from design to design
+    (zone 1's second ply: D(1e-3) off by 3.7e-5 of the block), at 1e-14 by a hundred times less (D(1e-3) off
+    by 3e-7; validation §9); the analytic value itself moves by 4e-8. The reverse mode's totals (the adjoint
+    mode derivatives) equal the forward ones to 1e-10."""
     from copy import copy
     from dataclasses import replace
 
@@ -174,7 +175,7 @@ def test_tailoring_group_totals(tmp_path) -> None:
     for key, value in analytic.items():
         assert np.abs(adjoint[key] - value).max() <= 1e-10 * np.abs(value).max(), key
     exact = replace(data, zoned=copy(data.zoned))
-    exact.zoned.tolerance = 1e-13
+    exact.zoned.tolerance = 1e-14
     problem = om.Problem(reports=False)
     problem.model.add_subsystem("g", TailoringGroup(data=exact, method="direct", stability=terms))
     problem.setup()
