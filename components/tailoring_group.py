@@ -326,14 +326,14 @@ class TailoringGroup(om.Group):
         other mass case of ``stability_cases`` on its modes (:meth:`_reverse_chain`)."""
         cases = {case.name: case for case in data.mass_cases}
         unknown = sorted(set(self.options["stability_cases"]) - set(cases))
-        if unknown or (self.options["stability_cases"] and not add_modes):
-            raise ValueError(f"TailoringGroup: stability_cases {unknown or list(self.options['stability_cases'])}: "
-                             f"the direct trim's other mass cases {sorted(cases)} alone")
+        if unknown:
+            raise ValueError(f"TailoringGroup: stability_cases {unknown}: allowed are the data's other mass cases "
+                             f"{sorted(cases)}")
         if not add_modes:
             _flutter_chain(self, data.zoned.n_modes, terms, terms.work, "", data.n_spline, divergence=True)
             return
         self._reverse_chain("stability", data.zoned, terms, terms.work, "", data.n_spline, divergence=True)
-        for name in self.options["stability_cases"]:  # the same lattice, the case's M (divergence: mass-free)
+        for name in self.options["stability_cases"]:  # the same lattice, the case's M; the divergence the reference's
             self._reverse_chain(f"stability_{name}", cases[name].direct.zoned, terms, terms.work[:terms.n_k],
                                 f"_{name}", data.n_spline, divergence=False)
 

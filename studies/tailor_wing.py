@@ -15,9 +15,9 @@ skin zone and the spar caps' KS strain index ≤ 1; |tip deflection| at every li
 flight and the manoeuvres of the reference mass case (the gust cases are not trimmed by the pilot); flutter free (KS
 of the PK dampings ≤ 0) to 1.2 V_D, controls fixed and free (each control surface on its circuit spring, the PK on
 30 elastic modes of the whole structure), every mass case, and the divergence dynamic pressure above that of 1.2 V_D
-on the reference mass case (the mass enters only through the mean axes: ``aerotailor check`` finds the other cases'
-within 2 %, docs/validation.md §17.3); the aileron's roll-rate ratio at V_D (elastic over rigid,
-controls fixed and free) ≥ ``roll_rate_ratio_min``.
+on the reference mass case (the mass enters only through the mean axes and the modal basis: ``aerotailor check``
+finds the other cases' within 2.2 %, docs/validation.md §17.3); the aileron's roll-rate ratio at V_D (elastic over
+rigid, controls fixed and free) ≥ ``roll_rate_ratio_min``.
 Manufacturing: every ply at least one cured ply of its material thick (at most four), angles within ±90°; a
 sandwich core (a ply softer than ``CORE_MODULUS``: a foam) between ``CORE_MM`` thick, its angle not designed (an
 isotropic foam's stiffness does not depend on it); the caps between ``CAP_MM``; and with ``wing.skin_balanced``
@@ -130,6 +130,12 @@ def _cores(config, zone: str) -> np.ndarray:
 def _controls(skip: set[str]) -> tuple[str, ...]:
     """The control settings whose flutter and roll the study constrains: fixed, and free unless skipped."""
     return ("fixed",) if "free" in skip else ("fixed", "free")
+
+
+def _other_cases(config) -> tuple[str, ...]:
+    """The config's mass cases other than the reference: their flutter is constrained too (controls fixed and
+    free), in every problem the study builds (the passes, the repair, final.toml's re-analysis)."""
+    return tuple(case.name for case in config.mass_cases if case.name != MASS_CASE)
 
 
 def _balance_entries(stacking) -> list[int]:
@@ -348,7 +354,7 @@ def _optimise(args, config, skip: set[str], masses: dict[str, float], out: Path,
     SLSQP then takes the least step to the constraints, the repair of a rounded design); ``baseline``: the state at
     the G18's laminates analysed first (``initial``; otherwise None)."""
     driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=args.maxiter, tol=TOLERANCE, disp=True)
-    others = tuple(case.name for case in config.mass_cases if case.name != MASS_CASE)  # their flutter too
+    others = _other_cases(config)
     problem, data, names, n_level = build_design_problem(out, args.mesh, driver, "stability" not in skip,
                                                          effectiveness="effectiveness" not in skip, masses=masses,
                                                          controls=_controls(skip), stability_mass_cases=others,
@@ -590,7 +596,9 @@ def main() -> None:
     full, full_data, _, _ = build_design_problem(args.out / "final_toml", args.mesh, None, "stability" not in skip,
                                                  config_path=args.out / "final.toml",
                                                  effectiveness="effectiveness" not in skip,
-                                                 masses=passes[-1]["final_toml_masses_kg"], controls=_controls(skip))
+                                                 masses=passes[-1]["final_toml_masses_kg"], controls=_controls(skip),
+                                                 stability_mass_cases=_other_cases(config),
+                                                 free_mass_cases=_other_cases(config))
     full.setup()
     full.run_model()
     rounded_state = _state(full, full_data, names, n_level, _constraints(full, full_data, *state[2:]))

@@ -15,10 +15,10 @@ definition gives no V_A).
 flight at 150 km/h and V_D for the twist limit, and the CS-22 limit load cases of the reference mass case
 (:func:`~aerotailor.glider.design_loads.design_load_cases`, V_A from the config's C_L,max) for the tip-deflection
 limit and, at ultimate (1.5 × limit), the strength, buckling and spar-cap checks; optionally the flutter and
-divergence constraints (controls fixed, the reference mass case; PK speeds 100 km/h to 1.2 V_D, CS 22.629) and the
-aileron's roll-rate ratio, and with ``controls`` including "free" the controls-free flutter KS (the reference mass
-case and those asked for) and roll-rate ratio (each control surface on its circuit spring); the spar caps' thickness
-at the wing's stations designed with the skins."""
+divergence constraints (controls fixed, the reference mass case and the flutter of those asked for; PK speeds
+100 km/h to 1.2 V_D, CS 22.629) and the aileron's roll-rate ratio, and with ``controls`` including "free" the
+controls-free flutter KS (the reference mass case and those asked for) and roll-rate ratio (each control surface on
+its circuit spring); the spar caps' thickness at the wing's stations designed with the skins."""
 
 from __future__ import annotations
 
