@@ -1,8 +1,8 @@
 """Benchmark: the README's level sweep, ``aerotailor trim --nz 1 --speeds 80:280:10 --out DIR`` (coarse mesh, 21
 speeds, elastic and rigid, the CSV, JSON, three PNGs and the VTK), a new process each run, for two or more installs
-side by side: their runs alternate, so that each pair meets the machine in the same seconds (a shared virtual
-machine's speed moves by a factor of two within an hour). The first run of each install is left out (numba's
-cache, the page cache).
+side by side: their runs alternate, the order reversed every turn (A B, B A, ...), so that each pair meets the
+machine in the same seconds (a shared virtual machine's speed moves by a factor of two within an hour) and neither
+always runs first. The first run of each install is left out (numba's cache, the page cache).
 
 Run: python benchmarks/trim_command.py --runs 10 NAME=PATH/TO/aerotailor NAME=...; prints one markdown table of
 wall time and CPU (user + sys of the command, its threads and its figures' processes) per install, their medians,
@@ -38,12 +38,19 @@ def main() -> None:
     parser.add_argument("installs", nargs="+", help="NAME=path of an install's aerotailor executable")
     parser.add_argument("--runs", type=int, default=10, help="measured runs of each install")
     args = parser.parse_args()
-    installs = dict(item.split("=", 1) for item in args.installs)
+    if args.runs < 1:
+        parser.error(f"--runs {args.runs}: at least 1")
+    installs = {}
+    for item in args.installs:
+        name, _, executable = item.partition("=")
+        if not name or not executable or name in installs:
+            parser.error(f"{item!r}: NAME=PATH with a NAME of its own")
+        installs[name] = executable
     times: dict[str, list[tuple[float, float]]] = {name: [] for name in installs}
     load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as scratch:
         for turn in range(args.runs + 1):
-            for name, executable in installs.items():
+            for name, executable in list(installs.items())[::1 if turn % 2 == 0 else -1]:
                 measured = run_once(executable, os.path.join(scratch, name))
                 if turn:
                     times[name].append(measured)

@@ -617,3 +617,17 @@ def test_supersonic_subcase_is_that_subcases_error(validation_dir, tmp_path, sol
     assert trim["subcases"]["1"]["ANGLEA"] == pytest.approx(0.0243333, rel=1e-5)
     assert trim["subcases"]["1"]["ELEV"] == pytest.approx(0.0881004, rel=1e-5)
     assert "subcase 2: failed: Mach 1.2: the vortex lattice is for subsonic flow" in out
+
+
+@pytest.mark.parametrize("speeds", ["280:80:10", "100,1500"])
+def test_trim_refuses_bad_speeds_before_forking_its_figures_process(tmp_path, monkeypatch, speeds) -> None:
+    """A bad --speeds (a range backwards, a speed beyond Mach 1) is one error line, and no figures' process is
+    forked for it (aerotailor.cli.trim checks the speeds first)."""
+    import aerotailor.cli.trim as trim
+
+    def forked(*args, **kwargs):
+        raise AssertionError("the figures' process was forked")
+
+    monkeypatch.setattr(trim, "Prepared", forked)
+    code, _, err = run(["trim", "--speeds", speeds, "--out", str(tmp_path / "trim")])
+    assert code == 1 and one_error(err, "trim").startswith("--speeds ")
