@@ -178,3 +178,27 @@ def test_speed_reaches_the_trim(plate) -> None:
     np.testing.assert_allclose(problem.get_val("alpha"), changed.alpha, rtol=1e-12)
     np.testing.assert_allclose(problem.get_val("displacements"), changed.displacements, rtol=1e-12, atol=1e-15)
     assert np.all(np.abs(problem.get_val("alpha") - built) > 1e-3 * np.abs(built))
+
+
+def test_bar_zone_derivatives(plate) -> None:
+    """A third zone linear in one stiffness and one mass number, as a spar cap's (ZonedModes.append_zone; its bases
+    zone 1's A11 stiffness and its mass per area, its nominal values a third of zone 1's): the trim's derivatives
+    by its 20 other stiffness parameters, which the derivatives do not solve for, are exactly zero; its two
+    moving parameters change the trim, and DirectTrimComp's partials by every zone's inputs (the bar zone's
+    A11 and mass among them) match central differences."""
+    direct, design, mass = plate
+    zoned = direct.zoned
+    reference = direct.solve(*design.values(), mass, 0.31)
+    nominal, nominal_mass = design["A"][1, 0, 0] / 3.0, design["mass"][1] / 3.0
+    zoned.append_zone(zoned.linear_basis[1][0], zoned.m_basis[1], nominal, nominal_mass)
+    bar = {key: np.concatenate([value, np.zeros((1, *value.shape[1:]))]) for key, value in design.items()}
+    bar["A"][2, 0, 0], bar["mass"][2] = nominal, nominal_mass
+    solution = direct.solve(*bar.values(), mass, 0.31)
+    assert solution.alpha == pytest.approx(reference.alpha, rel=1e-9)  # the zone at its nominal values
+    derivatives = direct.derivatives(solution, mass, 0.31)["design"]  # (points, 2 + n_o, zones, 22)
+    assert np.all(derivatives[:, :, 2, 1:21] == 0.0)
+    for parameter in (0, 21):
+        assert np.abs(derivatives[:, :, 2, parameter]).max() > 1e-3 * np.abs(derivatives[:, :, 1, parameter]).max()
+    problem = _component_problem(direct, bar, mass)
+    data = problem.check_partials(method="fd", form="central", step=1e-4, step_calc="rel_avg", out_stream=None)
+    assert_check_partials(data, atol=1e-8, rtol=1e-5)

@@ -268,40 +268,66 @@ class DirectTrim:
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
         n = self.rigid.shape[0]
         n_o = self.output_rows.shape[0]
-        n_design = nz_ * (n_par + 1)
         d_design = np.zeros((len(terms.flights), 2 + n_o, nz_, n_par + 1))
         d_mass = np.zeros((len(terms.flights), 2 + n_o))
         d_xcg = np.zeros((len(terms.flights), 2 + n_o))
         d_flight = {name: np.zeros((len(terms.flights), 2 + n_o)) for name in ("speed", "density", "nz")}
+        moving, masses, index = self._moving_columns()
+        n_r = self.rigid.shape[1]
+        n_moving = len(index)
+        # their places in a point's (2 + n_o, zones, 22) block
+        placed = np.where(index < nz_ * n_par, index + index // n_par, (index - nz_ * n_par) * (n_par + 1) + n_par)
+        buffers = (np.zeros((n + n_r, n_moving), order="F"), np.empty((n + n_r, n_moving), order="F"))
         for p, system in enumerate(solution.systems):
             if system is None:
                 raise TrimError(f"no derivatives at flight point {p}: {solution.errors[p]}")
             state = self._load_state(solution, system.load)  # [u; λ] of the load ℓ = S_aᵀ h
             u, lam = state[:n], state[n:]
-            columns = []  # dA_p [u; λ] for every parameter
-            for z in range(nz_):
-                dk_u = (zoned.k_basis[z] @ u).reshape(n_par, n)
-                columns.append(np.vstack([dk_u.T, np.zeros((len(lam), n_par))]))
-            for z in range(nz_):
+            # dA_p [u; λ] of the parameters whose tangents are not zero (a bar zone's 20 others are), columns
+            # ``index`` among the design's (their rows ∂K u, then ∂M R λ over Rᵀ ∂M u)
+            columns, start = buffers[0], 0
+            for z, parameters in enumerate(moving):
+                if len(parameters):
+                    dk_u = (zoned.k_basis[z] @ u).reshape(n_par, n)
+                    columns[:n, start:start + len(parameters)] = dk_u[parameters].T
+                    start += len(parameters)
+            for z in masses:
                 dm = zoned.m_basis[z]
-                columns.append(np.concatenate([dm @ (self.rigid @ lam), self.rigid.T @ (dm @ u)])[:, None])
-            # the right-hand sides of the trim system: D_s q dF_aa h in its first rows for the design columns
-            # (h fixed), the lift and moment equations' for mass (n_z g / q) and x_cg (−n_z m g / q)
-            rhs = np.zeros((n_b + 2, n_design + 2))
-            d_output = np.zeros((n_o, n_design + 2))
-            d_output[:, :n_design] = -system.q * self._outputs(solution.solve(np.hstack(columns)))
+                columns[:n, start] = dm @ (self.rigid @ lam)
+                columns[n:, start] = self.rigid.T @ (dm @ u)
+                start += 1
+            # the trim system's right-hand sides: D_s q dF_aa h in its first rows for those columns (h fixed),
+            # the lift and moment equations' for mass (n_z g / q) and x_cg (−n_z m g / q) in the last two
+            d_output = np.zeros((n_o, n_moving + 2))
+            d_output[:, :n_moving] = -system.q * self._outputs(solution.solve(columns, buffers[1]))
+            rhs = np.zeros((n_b + 2, n_moving + 2))
             rhs[:n_b] = terms.normalwash @ d_output[:n_a]
             weight = solution.flights[p].n_z * G / system.q
-            rhs[n_b, n_design], rhs[n_b + 1, n_design + 1] = weight, -weight * mass
+            rhs[n_b, n_moving], rhs[n_b + 1, n_moving + 1] = weight, -weight * mass
             dx = la.lu_solve(system.factor, rhs)
             d_pressure = self._pressure_change(p, dx)
             d_state = np.vstack([dx[n_b:n_b + 2], d_output + system.q * solution.responses @ d_pressure])
-            d_design[p, :, :, :n_par] = d_state[:, :nz_ * n_par].reshape(2 + n_o, nz_, n_par)
-            d_design[p, :, :, n_par] = d_state[:, nz_ * n_par:n_design]
-            d_mass[p], d_xcg[p] = d_state[:, n_design], d_state[:, n_design + 1]
+            d_design[p].reshape(2 + n_o, -1)[:, placed] = d_state[:, :n_moving]
+            d_mass[p], d_xcg[p] = d_state[:, n_moving], d_state[:, n_moving + 1]
             for name, value in self._flight_derivatives(p, solution, system, mass, x_cg).items():
                 d_flight[name][p] = value
         return {"design": d_design, "mass": d_mass, "x_cg": d_xcg} | d_flight
+
+    def _moving_columns(self) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
+        """The design parameters whose tangents ∂K/∂c_zp (at the design of the last ``matrices()``) and ∂M/∂m_z
+        hold a nonzero entry: per zone its stiffness parameters, the zones with a mass basis, and their columns
+        among the zones' 21 stiffness then the zones' mass parameters. The others' columns of dA [u; λ] are
+        zero (a bar zone, :meth:`ZonedModes.append_zone`, has one stiffness parameter), and so are their
+        derivatives."""
+        zoned, n_par = self.zoned, len(PARAMETERS)
+        moving = []
+        for basis in zoned.k_basis:
+            rows = np.repeat(np.arange(basis.shape[0]), np.diff(basis.indptr))[basis.data != 0]
+            moving.append(np.unique(rows // (basis.shape[0] // n_par)))
+        masses = np.array([z for z, basis in enumerate(zoned.m_basis) if np.any(basis.data != 0)], dtype=np.int64)
+        index = np.concatenate([z * n_par + parameters for z, parameters in enumerate(moving)]
+                               + [zoned.n_zones * n_par + masses])
+        return moving, masses, index
 
     def _flight_derivatives(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
                             x_cg: float) -> dict[str, np.ndarray]:
