@@ -4,8 +4,9 @@ The problem ``studies/tailor_wing.py`` optimises, built by its own ``_optimise``
 and objective; the driver SLSQP's, whose run is replaced by one analysis): ``run_model`` at the G18's laminates,
 ``run_model`` at a new design (zone 0's plies +1 %) and ``compute_totals`` of the driver's constraints and objective
 by its design variables, as SLSQP asks for them, in the mode the problem set up (OpenMDAO's "auto"). Process CPU
-time (``time.process_time``, all threads) beside wall. With ``--profile FILE`` the totals run under cProfile
-(stats written to FILE; the timings then include the profiler's overhead).
+time (``time.process_time``, all threads) beside wall. With ``--profile FILE`` the totals run under cProfile on
+process CPU time (stats written to FILE: the seconds a function's threads ran, whatever the machine's load; the
+timings then include the profiler's overhead).
 
 Run: python benchmarks/tailoring_totals.py [--without free ...] [--profile FILE] [--save FILE.npz] [--repeats 1];
 one JSON line.
@@ -81,7 +82,7 @@ def main() -> None:
             name = "g.zone0.ply_thickness"
             problem.set_val(name, problem.get_val(name) * 1.01)
             analysis = timed(problem.run_model)[1:]
-            profiler = cProfile.Profile() if args.profile and repeat == args.repeats - 1 else None
+            profiler = cProfile.Profile(time.process_time) if args.profile and repeat == args.repeats - 1 else None
             if profiler is not None:
                 profiler.enable()
             totals, *seconds = timed(problem.compute_totals)

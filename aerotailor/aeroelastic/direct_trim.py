@@ -23,8 +23,9 @@ and u_o = q∞ (F_oa G_Aᵀ) π; rows linear in the displacements (the elements'
 output rows S_o, so that they come with the trim and its derivatives at the cost of the deformation outputs.
 It is the algebra of the trim on the spline DOFs with the work matrix
 W = G_Aᵀ A_jj⁻¹ D_s (n_a × n_a; :attr:`FlightTerms.work`, :attr:`FlightTerms.forces` for the modal chain).
-Design derivatives: dG ℓ = −[I 0] A⁻¹ (dA [u; λ]), A the bordered matrix, dA = [[dK, dM R], [Rᵀ dM, 0]],
-one block solve per flight point for all parameters, then the trim system's own solve (implicit function).
+Design derivatives: dG ℓ = −[I 0] A⁻¹ (dA [u; λ]), A the bordered matrix, dA = [[dK, dM R], [Rᵀ dM, 0]]:
+the trim system's own solve (implicit function) on the boxes' normalwash of it, D_s S_a dG ℓ = −Wᵀ dA [u; λ]
+with W = A⁻¹ [S_aᵀ D_sᵀ; 0] once per structure, then one block solve per flight point for all parameters.
 """
 
 from __future__ import annotations
@@ -262,72 +263,84 @@ class DirectTrim:
         """d(α, δ, u_o)/d(zone parameters, zone mass per area, mass, x_cg, and each point's speed, density and
         n_z) per flight point: arrays (n_points, 2 + n_o, zones, 21 + 1) and (n_points, 2 + n_o) for the rest.
         The design by the implicit function on S z = b (z = [x; α; δ]): S dz = [D_s q∞ dF_aa h; ∂c], then
-        du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. The flight terms likewise: ∂z/∂q∞ = S⁻¹ [T π; −n_z m g/q∞²; 0],
-        ∂z/∂q̂ = S⁻¹ [q∞ T A_jj⁻¹ w_q; −L_q; −M_q], ∂z/∂n_z (the weight) = S⁻¹ [0; m g/q∞; 0]."""
-        zoned, terms, n_a, n_b = self.zoned, self.terms, self.n_a, self.terms.n_boxes
+        du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. With C = dA [u; λ] (the columns of the parameters that move A:
+        :meth:`_moving_columns`) dF h = −S A⁻¹ C, so that D_s q∞ dF_aa h = −q∞ Wᵀ C with the boxes' adjoint
+        W = A⁻¹ [S_aᵀ D_sᵀ; 0] (n_b right-hand sides per structure; C is zone-local: Wᵀ C on each zone's DOFs),
+        and du_o = q∞ S_o A⁻¹ ([S_aᵀ G_Aᵀ dπ; 0] − C): one block solve per flight point. The flight terms:
+        ∂z/∂q∞ = S⁻¹ [T π; −n_z m g/q∞²; 0], ∂z/∂q̂ = S⁻¹ [q∞ T A_jj⁻¹ w_q; −L_q; −M_q], ∂z/∂n_z (the weight)
+        = S⁻¹ [0; m g/q∞; 0]."""
+        zoned, terms, n_b = self.zoned, self.terms, self.terms.n_boxes
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
-        n = self.rigid.shape[0]
+        n, n_r = self.rigid.shape
         n_o = self.output_rows.shape[0]
         d_design = np.zeros((len(terms.flights), 2 + n_o, nz_, n_par + 1))
         d_mass = np.zeros((len(terms.flights), 2 + n_o))
         d_xcg = np.zeros((len(terms.flights), 2 + n_o))
         d_flight = {name: np.zeros((len(terms.flights), 2 + n_o)) for name in ("speed", "density", "nz")}
-        moving, masses, index = self._moving_columns()
-        n_r = self.rigid.shape[1]
+        moving, supports, masses, index = self._moving_columns()
         n_moving = len(index)
         # their places in a point's (2 + n_o, zones, 22) block
         placed = np.where(index < nz_ * n_par, index + index // n_par, (index - nz_ * n_par) * (n_par + 1) + n_par)
-        buffers = (np.zeros((n + n_r, n_moving), order="F"), np.empty((n + n_r, n_moving), order="F"))
+        adjoint = np.zeros((n + n_r, n_b), order="F")
+        adjoint[self._loaded] = self._spline_loads[self._loaded] @ terms.normalwash.T
+        adjoint = solution.solve(adjoint)  # W
+        solved = np.empty((n + n_r, n_moving + 2), order="F")
         for p, system in enumerate(solution.systems):
             if system is None:
                 raise TrimError(f"no derivatives at flight point {p}: {solution.errors[p]}")
             state = self._load_state(solution, system.load)  # [u; λ] of the load ℓ = S_aᵀ h
             u, lam = state[:n], state[n:]
-            # dA_p [u; λ] of the parameters whose tangents are not zero (a bar zone's 20 others are), columns
-            # ``index`` among the design's (their rows ∂K u, then ∂M R λ over Rᵀ ∂M u)
-            columns, start = buffers[0], 0
-            for z, parameters in enumerate(moving):
+            # C (its stiffness columns on each zone's DOFs, then the mass columns ∂M R λ over Rᵀ ∂M u) and the
+            # trim system's right-hand sides: −q∞ Wᵀ C for those columns, the lift and moment equations' for
+            # mass (n_z g / q∞) and x_cg (−n_z m g / q∞) in the last two
+            columns = np.zeros((n + n_r, n_moving + 2), order="F")
+            rhs = np.zeros((n_b + 2, n_moving + 2))
+            start = 0
+            for z, (parameters, support) in enumerate(zip(moving, supports, strict=True)):
                 if len(parameters):
-                    dk_u = (zoned.k_basis[z] @ u).reshape(n_par, n)
-                    columns[:n, start:start + len(parameters)] = dk_u[parameters].T
-                    start += len(parameters)
+                    stop = start + len(parameters)
+                    block = (zoned.k_basis[z] @ u).reshape(n_par, n)[np.ix_(parameters, support)].T
+                    columns[support, start:stop] = block
+                    rhs[:n_b, start:stop] = adjoint[support].T @ block
+                    start = stop
             for z in masses:
                 dm = zoned.m_basis[z]
                 columns[:n, start] = dm @ (self.rigid @ lam)
                 columns[n:, start] = self.rigid.T @ (dm @ u)
                 start += 1
-            # the trim system's right-hand sides: D_s q dF_aa h in its first rows for those columns (h fixed),
-            # the lift and moment equations' for mass (n_z g / q) and x_cg (−n_z m g / q) in the last two
-            d_output = np.zeros((n_o, n_moving + 2))
-            d_output[:, :n_moving] = -system.q * self._outputs(solution.solve(columns, buffers[1]))
-            rhs = np.zeros((n_b + 2, n_moving + 2))
-            rhs[:n_b] = terms.normalwash @ d_output[:n_a]
+            rhs[:n_b, start - len(masses):start] = adjoint.T @ columns[:, start - len(masses):start]
+            rhs[:n_b, :n_moving] *= -system.q
             weight = solution.flights[p].n_z * G / system.q
             rhs[n_b, n_moving], rhs[n_b + 1, n_moving + 1] = weight, -weight * mass
             dx = la.lu_solve(system.factor, rhs)
             d_pressure = self._pressure_change(p, dx)
-            d_state = np.vstack([dx[n_b:n_b + 2], d_output + system.q * solution.responses @ d_pressure])
+            columns *= -1.0
+            columns[self._loaded] += self._spline_loads[self._loaded] @ (terms.loading.T @ d_pressure)
+            d_output = system.q * self._outputs(solution.solve(columns, solved))
+            d_state = np.vstack([dx[n_b:n_b + 2], d_output])
             d_design[p].reshape(2 + n_o, -1)[:, placed] = d_state[:, :n_moving]
             d_mass[p], d_xcg[p] = d_state[:, n_moving], d_state[:, n_moving + 1]
             for name, value in self._flight_derivatives(p, solution, system, mass, x_cg).items():
                 d_flight[name][p] = value
         return {"design": d_design, "mass": d_mass, "x_cg": d_xcg} | d_flight
 
-    def _moving_columns(self) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
+    def _moving_columns(self) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, np.ndarray]:
         """The design parameters whose tangents ∂K/∂c_zp (at the design of the last ``matrices()``) and ∂M/∂m_z
-        hold a nonzero entry: per zone its stiffness parameters, the zones with a mass basis, and their columns
-        among the zones' 21 stiffness then the zones' mass parameters. The others' columns of dA [u; λ] are
-        zero (a bar zone, :meth:`ZonedModes.append_zone`, has one stiffness parameter), and so are their
-        derivatives."""
+        hold a nonzero entry: per zone its stiffness parameters and the free-set DOFs their tangents reach, the
+        zones with a mass basis, and their columns among the zones' 21 stiffness then the zones' mass
+        parameters. The others' columns of dA [u; λ] are zero (a bar zone, :meth:`ZonedModes.append_zone`, has
+        one stiffness parameter), and so are their derivatives."""
         zoned, n_par = self.zoned, len(PARAMETERS)
-        moving = []
+        n = self.rigid.shape[0]
+        moving, supports = [], []
         for basis in zoned.k_basis:
             rows = np.repeat(np.arange(basis.shape[0]), np.diff(basis.indptr))[basis.data != 0]
-            moving.append(np.unique(rows // (basis.shape[0] // n_par)))
+            moving.append(np.unique(rows // n))
+            supports.append(np.unique(rows % n))
         masses = np.array([z for z, basis in enumerate(zoned.m_basis) if np.any(basis.data != 0)], dtype=np.int64)
         index = np.concatenate([z * n_par + parameters for z, parameters in enumerate(moving)]
                                + [zoned.n_zones * n_par + masses])
-        return moving, masses, index
+        return moving, supports, masses, index
 
     def _flight_derivatives(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
                             x_cg: float) -> dict[str, np.ndarray]:
