@@ -93,9 +93,8 @@ class DirectTrimComp(om.ExplicitComponent):
         if self._jacobian_cache is None or self._jacobian_cache[0] is not solution:
             direct: DirectTrim = self.options["direct"]
             derivatives = direct.derivatives(solution, float(inputs["mass"][0]), float(inputs["x_cg"][0]))
-            design = derivatives.pop("design")
-            n_zones, n_parameters = design.shape[2:]
-            derivatives["design"] = np.ascontiguousarray(np.moveaxis(design, 2, 0)).reshape(n_zones, -1, n_parameters)
+            design = derivatives["design"]
+            derivatives["design"] = design.reshape(design.shape[0], -1, design.shape[-1])  # a view
             self._jacobian_cache = (solution, derivatives)
         return self._jacobian_cache[1]
 

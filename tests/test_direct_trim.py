@@ -195,10 +195,10 @@ def test_bar_zone_derivatives(plate) -> None:
     bar["A"][2, 0, 0], bar["mass"][2] = nominal, nominal_mass
     solution = direct.solve(*bar.values(), mass, 0.31)
     assert solution.alpha == pytest.approx(reference.alpha, rel=1e-9)  # the zone at its nominal values
-    derivatives = direct.derivatives(solution, mass, 0.31)["design"]  # (points, 2 + n_o, zones, 22)
-    assert np.all(derivatives[:, :, 2, 1:21] == 0.0)
+    derivatives = direct.derivatives(solution, mass, 0.31)["design"]  # (zones, points, 2 + n_o, 22)
+    assert np.all(derivatives[2, :, :, 1:21] == 0.0)
     for parameter in (0, 21):
-        assert np.abs(derivatives[:, :, 2, parameter]).max() > 1e-3 * np.abs(derivatives[:, :, 1, parameter]).max()
+        assert np.abs(derivatives[2, :, :, parameter]).max() > 1e-3 * np.abs(derivatives[1, :, :, parameter]).max()
     problem = _component_problem(direct, bar, mass)
     data = problem.check_partials(method="fd", form="central", step=1e-4, step_calc="rel_avg", out_stream=None)
     assert_check_partials(data, atol=1e-8, rtol=1e-5)

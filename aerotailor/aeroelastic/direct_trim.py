@@ -261,7 +261,8 @@ class DirectTrim:
 
     def derivatives(self, solution: DirectSolution, mass: float, x_cg: float) -> dict[str, np.ndarray]:
         """d(α, δ, u_o)/d(zone parameters, zone mass per area, mass, x_cg, and each point's speed, density and
-        n_z) per flight point: arrays (n_points, 2 + n_o, zones, 21 + 1) and (n_points, 2 + n_o) for the rest.
+        n_z): ``design`` (zones, n_points, 2 + n_o, 21 + 1) (each zone's block contiguous), the rest per flight
+        point (n_points, 2 + n_o).
         The design by the implicit function on S z = b (z = [x; α; δ]): S dz = [D_s q∞ dF_aa h; ∂c], then
         du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. With C = dA [u; λ] (the columns of the parameters that move A:
         :meth:`_moving_columns`) dF h = −S A⁻¹ C, so that D_s q∞ dF_aa h = −q∞ Wᵀ C with the boxes' adjoint
@@ -273,35 +274,41 @@ class DirectTrim:
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
         n, n_r = self.rigid.shape
         n_o = self.output_rows.shape[0]
-        d_design = np.zeros((len(terms.flights), 2 + n_o, nz_, n_par + 1))
+        d_design = np.zeros((nz_, len(terms.flights), 2 + n_o, n_par + 1))
         d_mass = np.zeros((len(terms.flights), 2 + n_o))
         d_xcg = np.zeros((len(terms.flights), 2 + n_o))
         d_flight = {name: np.zeros((len(terms.flights), 2 + n_o)) for name in ("speed", "density", "nz")}
         moving, supports, masses, index = self._moving_columns()
         n_moving = len(index)
-        # their places in a point's (2 + n_o, zones, 22) block
-        placed = np.where(index < nz_ * n_par, index + index // n_par, (index - nz_ * n_par) * (n_par + 1) + n_par)
+        # their zones and places among the zone's 22 parameters
+        zone_of = np.where(index < nz_ * n_par, index // n_par, index - nz_ * n_par)
+        parameter_of = np.where(index < nz_ * n_par, index % n_par, n_par)
         adjoint = np.zeros((n + n_r, n_b), order="F")
         adjoint[self._loaded] = self._spline_loads[self._loaded] @ terms.normalwash.T
         adjoint = solution.solve(adjoint)  # W
-        solved = np.empty((n + n_r, n_moving + 2), order="F")
+        zone_adjoints = [np.ascontiguousarray(adjoint[support].T) for support in supports]  # Wᵀ on each zone's DOFs
         for p, system in enumerate(solution.systems):
             if system is None:
                 raise TrimError(f"no derivatives at flight point {p}: {solution.errors[p]}")
-            state = self._load_state(solution, system.load)  # [u; λ] of the load ℓ = S_aᵀ h
-            u, lam = state[:n], state[n:]
+        # every point's [u; λ] of its load ℓ = S_aᵀ h, one block solve
+        states = np.zeros((n + n_r, len(solution.systems)), order="F")
+        states[:n] = self._spline_loads @ np.column_stack([system.load for system in solution.systems])
+        states = solution.solve(states)
+        solved = np.empty((n + n_r, n_moving + 5), order="F")
+        for p, system in enumerate(solution.systems):
+            u, lam = states[:n, p], states[n:, p]
             # C (its stiffness columns on each zone's DOFs, then the mass columns ∂M R λ over Rᵀ ∂M u) and the
             # trim system's right-hand sides: −q∞ Wᵀ C for those columns, the lift and moment equations' for
-            # mass (n_z g / q∞) and x_cg (−n_z m g / q∞) in the last two
-            columns = np.zeros((n + n_r, n_moving + 2), order="F")
-            rhs = np.zeros((n_b + 2, n_moving + 2))
+            # mass (n_z g / q∞) and x_cg (−n_z m g / q∞), then those of q∞, q̂ and n_z (:meth:`_flight_rhs`)
+            columns = np.zeros((n + n_r, n_moving + 5), order="F")
+            rhs = np.zeros((n_b + 2, n_moving + 5))
             start = 0
             for z, (parameters, support) in enumerate(zip(moving, supports, strict=True)):
                 if len(parameters):
                     stop = start + len(parameters)
                     block = (zoned.k_basis[z] @ u).reshape(n_par, n)[np.ix_(parameters, support)].T
                     columns[support, start:stop] = block
-                    rhs[:n_b, start:stop] = adjoint[support].T @ block
+                    rhs[:n_b, start:stop] = zone_adjoints[z] @ block
                     start = stop
             for z in masses:
                 dm = zoned.m_basis[z]
@@ -312,16 +319,24 @@ class DirectTrim:
             rhs[:n_b, :n_moving] *= -system.q
             weight = solution.flights[p].n_z * G / system.q
             rhs[n_b, n_moving], rhs[n_b + 1, n_moving + 1] = weight, -weight * mass
+            rhs[:, n_moving + 2:] = self._flight_rhs(p, solution, system, mass, x_cg)
             dx = la.lu_solve(system.factor, rhs)
             d_pressure = self._pressure_change(p, dx)
+            # the pressures' own terms of q∞ (u_o = q∞ F_oa G_Aᵀ π: π / q∞ per unit q∞ on the common factor) and q̂
+            d_pressure[:, n_moving + 2] += system.pressure / system.q
+            d_pressure[:, n_moving + 3] += terms.pressures[p][:, 1]
             columns *= -1.0
             columns[self._loaded] += self._spline_loads[self._loaded] @ (terms.loading.T @ d_pressure)
             d_output = system.q * self._outputs(solution.solve(columns, solved))
             d_state = np.vstack([dx[n_b:n_b + 2], d_output])
-            d_design[p].reshape(2 + n_o, -1)[:, placed] = d_state[:, :n_moving]
+            d_design[zone_of, p, :, parameter_of] = d_state[:, :n_moving].T
             d_mass[p], d_xcg[p] = d_state[:, n_moving], d_state[:, n_moving + 1]
-            for name, value in self._flight_derivatives(p, solution, system, mass, x_cg).items():
-                d_flight[name][p] = value
+            # per unit q∞, q̂ and n_z (its weight) to speed, density and n_z (q̂ = (n_z − 1) g c / (2 V²))
+            flight = solution.flights[p]
+            speed, per_q, per_q_hat, per_weight = flight.speed, *d_state[:, n_moving + 2:].T
+            d_flight["speed"][p] = per_q * flight.density * speed - per_q_hat * 2.0 * flight.q_hat(terms.chord) / speed
+            d_flight["density"][p] = per_q * 0.5 * speed**2
+            d_flight["nz"][p] = per_weight + per_q_hat * G * terms.chord / (2.0 * speed**2)
         return {"design": d_design, "mass": d_mass, "x_cg": d_xcg} | d_flight
 
     def _moving_columns(self) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, np.ndarray]:
@@ -342,27 +357,17 @@ class DirectTrim:
                                + [zoned.n_zones * n_par + masses])
         return moving, supports, masses, index
 
-    def _flight_derivatives(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
-                            x_cg: float) -> dict[str, np.ndarray]:
-        """d(α, δ, u_o) of point ``p`` per unit speed, density and n_z (see :meth:`derivatives`)."""
-        terms, n_b, flight = self.terms, self.terms.n_boxes, solution.flights[p]
-        q, speed = system.q, flight.speed
-        pressures = terms.pressures[p]
-        weight = flight.n_z * mass * G
-        rhs = np.zeros((n_b + 2, 3))  # columns: q∞, q̂, n_z
+    def _flight_rhs(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
+                    x_cg: float) -> np.ndarray:
+        """The trim system's right-hand sides (n_b + 2, 3) of point ``p``'s ∂/∂q∞, ∂/∂q̂ and ∂/∂n_z (its weight;
+        see :meth:`derivatives`)."""
+        terms, n_b = self.terms, self.terms.n_boxes
+        q = system.q
+        rhs = np.zeros((n_b + 2, 3))
         rhs[:n_b, 0] = solution.transfer @ system.pressure
-        rhs[n_b, 0] = -weight / q**2
-        rhs[:n_b, 1] = q * solution.transfer @ pressures[:, 1]
+        rhs[n_b, 0] = -solution.flights[p].n_z * mass * G / q**2
+        rhs[:n_b, 1] = q * solution.transfer @ terms.pressures[p][:, 1]
         rhs[n_b, 1] = -terms.lift_r[p][1]
         rhs[n_b + 1, 1] = -(terms.moment_r[p][1] + x_cg * terms.lift_r[p][1])
         rhs[n_b, 2] = mass * G / q
-        dz = la.lu_solve(system.factor, rhs)
-        d_pressure = self._pressure_change(p, dz)
-        d_pressure[:, 1] += pressures[:, 1]
-        d_output = q * solution.responses @ d_pressure
-        d_output[:, 0] += solution.responses @ system.pressure
-        d_state = np.vstack([dz[n_b:n_b + 2], d_output])  # per unit q∞, q̂, n_z (its weight)
-        q_hat = flight.q_hat(terms.chord)
-        dq_hat_dnz = G * terms.chord / (2.0 * speed**2)
-        return {"speed": d_state[:, 0] * flight.density * speed + d_state[:, 1] * (-2.0 * q_hat / speed),
-                "density": d_state[:, 0] * 0.5 * speed**2, "nz": d_state[:, 2] + d_state[:, 1] * dq_hat_dnz}
+        return rhs
