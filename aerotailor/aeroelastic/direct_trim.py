@@ -341,7 +341,7 @@ class DirectTrim:
 
     def _moving_columns(self) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, np.ndarray]:
         """The design parameters whose tangents ∂K/∂c_zp (at the design of the last ``matrices()``) and ∂M/∂m_z
-        hold a nonzero entry: per zone its stiffness parameters and the free-set DOFs their tangents reach, the
+        hold an entry: per zone its stiffness parameters and the free-set DOFs their tangents reach, the
         zones with a mass basis, and their columns among the zones' 21 stiffness then the zones' mass
         parameters. The others' columns of dA [u; λ] are zero (a bar zone, :meth:`ZonedModes.append_zone`, has
         one stiffness parameter), and so are their derivatives."""
@@ -349,10 +349,10 @@ class DirectTrim:
         n = self.rigid.shape[0]
         moving, supports = [], []
         for basis in zoned.k_basis:
-            rows = np.repeat(np.arange(basis.shape[0]), np.diff(basis.indptr))[basis.data != 0]
+            rows = np.flatnonzero(np.diff(basis.indptr))  # the rows holding an entry
             moving.append(np.unique(rows // n))
             supports.append(np.unique(rows % n))
-        masses = np.array([z for z, basis in enumerate(zoned.m_basis) if np.any(basis.data != 0)], dtype=np.int64)
+        masses = np.array([z for z, basis in enumerate(zoned.m_basis) if basis.nnz], dtype=np.int64)
         index = np.concatenate([z * n_par + parameters for z, parameters in enumerate(moving)]
                                + [zoned.n_zones * n_par + masses])
         return moving, supports, masses, index
