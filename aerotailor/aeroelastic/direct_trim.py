@@ -24,8 +24,9 @@ output rows S_o, so that they come with the trim and its derivatives at the cost
 It is the algebra of the trim on the spline DOFs with the work matrix
 W = G_Aᵀ A_jj⁻¹ D_s (n_a × n_a; :attr:`FlightTerms.work`, :attr:`FlightTerms.forces` for the modal chain).
 Design derivatives: dG ℓ = −[I 0] A⁻¹ (dA [u; λ]), A the bordered matrix, dA = [[dK, dM R], [Rᵀ dM, 0]]:
-the trim system's own solve (implicit function) on the boxes' normalwash of it, D_s S_a dG ℓ = −Wᵀ dA [u; λ]
-with W = A⁻¹ [S_aᵀ D_sᵀ; 0] once per structure, then one block solve per flight point for all parameters.
+the trim system's own solve (implicit function) on the boxes' normalwash of it, D_s S_a dG ℓ = −Vᵀ dA [u; λ]
+with the adjoint V = A⁻¹ [S_aᵀ D_sᵀ; 0] once per structure, then one block solve per flight point for all
+parameters.
 """
 
 from __future__ import annotations
@@ -265,8 +266,8 @@ class DirectTrim:
         point (n_points, 2 + n_o).
         The design by the implicit function on S z = b (z = [x; α; δ]): S dz = [D_s q∞ dF_aa h; ∂c], then
         du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. With C = dA [u; λ] (the columns of the parameters that move A:
-        :meth:`_moving_columns`) dF h = −S A⁻¹ C, so that D_s q∞ dF_aa h = −q∞ Wᵀ C with the boxes' adjoint
-        W = A⁻¹ [S_aᵀ D_sᵀ; 0] (n_b right-hand sides per structure; C is zone-local: Wᵀ C on each zone's DOFs),
+        :meth:`_moving_columns`) dF_oa h = −S_o A⁻¹ C, so that D_s q∞ dF_aa h = −q∞ Vᵀ C with the boxes' adjoint
+        V = A⁻¹ [S_aᵀ D_sᵀ; 0] (n_b right-hand sides per structure; C is zone-local: Vᵀ C on each zone's DOFs),
         and du_o = q∞ S_o A⁻¹ ([S_aᵀ G_Aᵀ dπ; 0] − C): one block solve per flight point. The flight terms:
         ∂z/∂q∞ = S⁻¹ [T π; −n_z m g/q∞²; 0], ∂z/∂q̂ = S⁻¹ [q∞ T A_jj⁻¹ w_q; −L_q; −M_q], ∂z/∂n_z (the weight)
         = S⁻¹ [0; m g/q∞; 0]."""
@@ -283,13 +284,13 @@ class DirectTrim:
         # their zones and places among the zone's 22 parameters
         zone_of = np.where(index < nz_ * n_par, index // n_par, index - nz_ * n_par)
         parameter_of = np.where(index < nz_ * n_par, index % n_par, n_par)
-        adjoint = np.zeros((n + n_r, n_b), order="F")
-        adjoint[self._loaded] = self._spline_loads[self._loaded] @ terms.normalwash.T
-        adjoint = solution.solve(adjoint)  # W
-        zone_adjoints = [np.ascontiguousarray(adjoint[support].T) for support in supports]  # Wᵀ on each zone's DOFs
         for p, system in enumerate(solution.systems):
             if system is None:
                 raise TrimError(f"no derivatives at flight point {p}: {solution.errors[p]}")
+        adjoint = np.zeros((n + n_r, n_b), order="F")
+        adjoint[self._loaded] = self._spline_loads[self._loaded] @ terms.normalwash.T
+        adjoint = solution.solve(adjoint)  # V
+        zone_adjoints = [np.ascontiguousarray(adjoint[support].T) for support in supports]  # Vᵀ on each zone's DOFs
         # every point's [u; λ] of its load ℓ = S_aᵀ h, one block solve
         states = np.zeros((n + n_r, len(solution.systems)), order="F")
         states[:n] = self._spline_loads @ np.column_stack([system.load for system in solution.systems])
@@ -298,7 +299,7 @@ class DirectTrim:
         for p, system in enumerate(solution.systems):
             u, lam = states[:n, p], states[n:, p]
             # C (its stiffness columns on each zone's DOFs, then the mass columns ∂M R λ over Rᵀ ∂M u) and the
-            # trim system's right-hand sides: −q∞ Wᵀ C for those columns, the lift and moment equations' for
+            # trim system's right-hand sides: −q∞ Vᵀ C for those columns, the lift and moment equations' for
             # mass (n_z g / q∞) and x_cg (−n_z m g / q∞), then those of q∞, q̂ and n_z (:meth:`_flight_rhs`)
             columns = np.zeros((n + n_r, n_moving + 5), order="F")
             rhs = np.zeros((n_b + 2, n_moving + 5))
