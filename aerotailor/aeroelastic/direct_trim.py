@@ -23,8 +23,10 @@ and u_o = q∞ (F_oa G_Aᵀ) π; rows linear in the displacements (the elements'
 output rows S_o, so that they come with the trim and its derivatives at the cost of the deformation outputs.
 It is the algebra of the trim on the spline DOFs with the work matrix
 W = G_Aᵀ A_jj⁻¹ D_s (n_a × n_a; :attr:`FlightTerms.work`, :attr:`FlightTerms.forces` for the modal chain).
-Design derivatives: dG ℓ = −[I 0] A⁻¹ (dA [u; λ]), A the bordered matrix, dA = [[dK, dM R], [Rᵀ dM, 0]],
-one block solve per flight point for all parameters, then the trim system's own solve (implicit function).
+Design derivatives: dG ℓ = −[I 0] A⁻¹ (dA [u; λ]), A the bordered matrix, dA = [[dK, dM R], [Rᵀ dM, 0]]:
+the trim system's own solve (implicit function) on the boxes' normalwash of it, D_s S_a dG ℓ = −Vᵀ dA [u; λ]
+with the adjoint V = A⁻¹ [S_aᵀ D_sᵀ; 0] once per structure, then one block solve per flight point for all
+parameters.
 """
 
 from __future__ import annotations
@@ -260,70 +262,113 @@ class DirectTrim:
 
     def derivatives(self, solution: DirectSolution, mass: float, x_cg: float) -> dict[str, np.ndarray]:
         """d(α, δ, u_o)/d(zone parameters, zone mass per area, mass, x_cg, and each point's speed, density and
-        n_z) per flight point: arrays (n_points, 2 + n_o, zones, 21 + 1) and (n_points, 2 + n_o) for the rest.
+        n_z): ``design`` (zones, n_points, 2 + n_o, 21 + 1) (each zone's block contiguous), the rest per flight
+        point (n_points, 2 + n_o).
         The design by the implicit function on S z = b (z = [x; α; δ]): S dz = [D_s q∞ dF_aa h; ∂c], then
-        du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. The flight terms likewise: ∂z/∂q∞ = S⁻¹ [T π; −n_z m g/q∞²; 0],
-        ∂z/∂q̂ = S⁻¹ [q∞ T A_jj⁻¹ w_q; −L_q; −M_q], ∂z/∂n_z (the weight) = S⁻¹ [0; m g/q∞; 0]."""
-        zoned, terms, n_a, n_b = self.zoned, self.terms, self.n_a, self.terms.n_boxes
+        du_o = q∞ dF_oa h + q∞ F_oa G_Aᵀ dπ. With C = dA [u; λ] (the columns of the parameters that move A:
+        :meth:`_moving_columns`) dF_oa h = −S_o A⁻¹ C, so that D_s q∞ dF_aa h = −q∞ Vᵀ C with the boxes' adjoint
+        V = A⁻¹ [S_aᵀ D_sᵀ; 0] (n_b right-hand sides per structure; C is zone-local: Vᵀ C on each zone's DOFs),
+        and du_o = q∞ S_o A⁻¹ ([S_aᵀ G_Aᵀ dπ; 0] − C): one block solve per flight point. The flight terms:
+        ∂z/∂q∞ = S⁻¹ [T π; −n_z m g/q∞²; 0], ∂z/∂q̂ = S⁻¹ [q∞ T A_jj⁻¹ w_q; −L_q; −M_q], ∂z/∂n_z (the weight)
+        = S⁻¹ [0; m g/q∞; 0]."""
+        zoned, terms, n_b = self.zoned, self.terms, self.terms.n_boxes
         nz_, n_par = zoned.n_zones, len(PARAMETERS)
-        n = self.rigid.shape[0]
+        n, n_r = self.rigid.shape
         n_o = self.output_rows.shape[0]
-        n_design = nz_ * (n_par + 1)
-        d_design = np.zeros((len(terms.flights), 2 + n_o, nz_, n_par + 1))
+        d_design = np.zeros((nz_, len(terms.flights), 2 + n_o, n_par + 1))
         d_mass = np.zeros((len(terms.flights), 2 + n_o))
         d_xcg = np.zeros((len(terms.flights), 2 + n_o))
         d_flight = {name: np.zeros((len(terms.flights), 2 + n_o)) for name in ("speed", "density", "nz")}
+        moving, supports, masses, index = self._moving_columns()
+        n_moving = len(index)
+        # their zones and places among the zone's 22 parameters
+        zone_of = np.where(index < nz_ * n_par, index // n_par, index - nz_ * n_par)
+        parameter_of = np.where(index < nz_ * n_par, index % n_par, n_par)
         for p, system in enumerate(solution.systems):
             if system is None:
                 raise TrimError(f"no derivatives at flight point {p}: {solution.errors[p]}")
-            state = self._load_state(solution, system.load)  # [u; λ] of the load ℓ = S_aᵀ h
-            u, lam = state[:n], state[n:]
-            columns = []  # dA_p [u; λ] for every parameter
-            for z in range(nz_):
-                dk_u = (zoned.k_basis[z] @ u).reshape(n_par, n)
-                columns.append(np.vstack([dk_u.T, np.zeros((len(lam), n_par))]))
-            for z in range(nz_):
+        adjoint = np.zeros((n + n_r, n_b), order="F")
+        adjoint[self._loaded] = self._spline_loads[self._loaded] @ terms.normalwash.T
+        adjoint = solution.solve(adjoint)  # V
+        zone_adjoints = [np.ascontiguousarray(adjoint[support].T) for support in supports]  # Vᵀ on each zone's DOFs
+        # every point's [u; λ] of its load ℓ = S_aᵀ h, one block solve
+        states = np.zeros((n + n_r, len(solution.systems)), order="F")
+        states[:n] = self._spline_loads @ np.column_stack([system.load for system in solution.systems])
+        states = solution.solve(states)
+        solved = np.empty((n + n_r, n_moving + 5), order="F")
+        for p, system in enumerate(solution.systems):
+            u, lam = states[:n, p], states[n:, p]
+            # C (its stiffness columns on each zone's DOFs, then the mass columns ∂M R λ over Rᵀ ∂M u) and the
+            # trim system's right-hand sides: −q∞ Vᵀ C for those columns, the lift and moment equations' for
+            # mass (n_z g / q∞) and x_cg (−n_z m g / q∞), then those of q∞, q̂ and n_z (:meth:`_flight_rhs`)
+            columns = np.zeros((n + n_r, n_moving + 5), order="F")
+            rhs = np.zeros((n_b + 2, n_moving + 5))
+            start = 0
+            for z, (parameters, support) in enumerate(zip(moving, supports, strict=True)):
+                if len(parameters):
+                    stop = start + len(parameters)
+                    block = (zoned.k_basis[z] @ u).reshape(n_par, n)[np.ix_(parameters, support)].T
+                    columns[support, start:stop] = block
+                    rhs[:n_b, start:stop] = zone_adjoints[z] @ block
+                    start = stop
+            for z in masses:
                 dm = zoned.m_basis[z]
-                columns.append(np.concatenate([dm @ (self.rigid @ lam), self.rigid.T @ (dm @ u)])[:, None])
-            # the right-hand sides of the trim system: D_s q dF_aa h in its first rows for the design columns
-            # (h fixed), the lift and moment equations' for mass (n_z g / q) and x_cg (−n_z m g / q)
-            rhs = np.zeros((n_b + 2, n_design + 2))
-            d_output = np.zeros((n_o, n_design + 2))
-            d_output[:, :n_design] = -system.q * self._outputs(solution.solve(np.hstack(columns)))
-            rhs[:n_b] = terms.normalwash @ d_output[:n_a]
+                columns[:n, start] = dm @ (self.rigid @ lam)
+                columns[n:, start] = self.rigid.T @ (dm @ u)
+                start += 1
+            rhs[:n_b, start - len(masses):start] = adjoint.T @ columns[:, start - len(masses):start]
+            rhs[:n_b, :n_moving] *= -system.q
             weight = solution.flights[p].n_z * G / system.q
-            rhs[n_b, n_design], rhs[n_b + 1, n_design + 1] = weight, -weight * mass
+            rhs[n_b, n_moving], rhs[n_b + 1, n_moving + 1] = weight, -weight * mass
+            rhs[:, n_moving + 2:] = self._flight_rhs(p, solution, system, mass, x_cg)
             dx = la.lu_solve(system.factor, rhs)
             d_pressure = self._pressure_change(p, dx)
-            d_state = np.vstack([dx[n_b:n_b + 2], d_output + system.q * solution.responses @ d_pressure])
-            d_design[p, :, :, :n_par] = d_state[:, :nz_ * n_par].reshape(2 + n_o, nz_, n_par)
-            d_design[p, :, :, n_par] = d_state[:, nz_ * n_par:n_design]
-            d_mass[p], d_xcg[p] = d_state[:, n_design], d_state[:, n_design + 1]
-            for name, value in self._flight_derivatives(p, solution, system, mass, x_cg).items():
-                d_flight[name][p] = value
+            # the pressures' own terms of q∞ (u_o = q∞ F_oa G_Aᵀ π: π / q∞ per unit q∞ on the common factor) and q̂
+            d_pressure[:, n_moving + 2] += system.pressure / system.q
+            d_pressure[:, n_moving + 3] += terms.pressures[p][:, 1]
+            columns *= -1.0
+            columns[self._loaded] += self._spline_loads[self._loaded] @ (terms.loading.T @ d_pressure)
+            d_output = system.q * self._outputs(solution.solve(columns, solved))
+            d_state = np.vstack([dx[n_b:n_b + 2], d_output])
+            d_design[zone_of, p, :, parameter_of] = d_state[:, :n_moving].T
+            d_mass[p], d_xcg[p] = d_state[:, n_moving], d_state[:, n_moving + 1]
+            # per unit q∞, q̂ and n_z (its weight) to speed, density and n_z (q̂ = (n_z − 1) g c / (2 V²))
+            flight = solution.flights[p]
+            speed, per_q, per_q_hat, per_weight = flight.speed, *d_state[:, n_moving + 2:].T
+            d_flight["speed"][p] = per_q * flight.density * speed - per_q_hat * 2.0 * flight.q_hat(terms.chord) / speed
+            d_flight["density"][p] = per_q * 0.5 * speed**2
+            d_flight["nz"][p] = per_weight + per_q_hat * G * terms.chord / (2.0 * speed**2)
         return {"design": d_design, "mass": d_mass, "x_cg": d_xcg} | d_flight
 
-    def _flight_derivatives(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
-                            x_cg: float) -> dict[str, np.ndarray]:
-        """d(α, δ, u_o) of point ``p`` per unit speed, density and n_z (see :meth:`derivatives`)."""
-        terms, n_b, flight = self.terms, self.terms.n_boxes, solution.flights[p]
-        q, speed = system.q, flight.speed
-        pressures = terms.pressures[p]
-        weight = flight.n_z * mass * G
-        rhs = np.zeros((n_b + 2, 3))  # columns: q∞, q̂, n_z
+    def _moving_columns(self) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, np.ndarray]:
+        """The design parameters whose tangents ∂K/∂c_zp (at the design of the last ``matrices()``) and ∂M/∂m_z
+        hold an entry: per zone its stiffness parameters and the free-set DOFs their tangents reach, the
+        zones with a mass basis, and their columns among the zones' 21 stiffness then the zones' mass
+        parameters. The others' columns of dA [u; λ] are zero (a bar zone, :meth:`ZonedModes.append_zone`, has
+        one stiffness parameter), and so are their derivatives."""
+        zoned, n_par = self.zoned, len(PARAMETERS)
+        n = self.rigid.shape[0]
+        moving, supports = [], []
+        for basis in zoned.k_basis:
+            rows = np.flatnonzero(np.diff(basis.indptr))  # the rows holding an entry
+            moving.append(np.unique(rows // n))
+            supports.append(np.unique(rows % n))
+        masses = np.array([z for z, basis in enumerate(zoned.m_basis) if basis.nnz], dtype=np.int64)
+        index = np.concatenate([z * n_par + parameters for z, parameters in enumerate(moving)]
+                               + [zoned.n_zones * n_par + masses])
+        return moving, supports, masses, index
+
+    def _flight_rhs(self, p: int, solution: DirectSolution, system: PointSystem, mass: float,
+                    x_cg: float) -> np.ndarray:
+        """The trim system's right-hand sides (n_b + 2, 3) of point ``p``'s ∂/∂q∞, ∂/∂q̂ and ∂/∂n_z (its weight;
+        see :meth:`derivatives`)."""
+        terms, n_b = self.terms, self.terms.n_boxes
+        q = system.q
+        rhs = np.zeros((n_b + 2, 3))
         rhs[:n_b, 0] = solution.transfer @ system.pressure
-        rhs[n_b, 0] = -weight / q**2
-        rhs[:n_b, 1] = q * solution.transfer @ pressures[:, 1]
+        rhs[n_b, 0] = -solution.flights[p].n_z * mass * G / q**2
+        rhs[:n_b, 1] = q * solution.transfer @ terms.pressures[p][:, 1]
         rhs[n_b, 1] = -terms.lift_r[p][1]
         rhs[n_b + 1, 1] = -(terms.moment_r[p][1] + x_cg * terms.lift_r[p][1])
         rhs[n_b, 2] = mass * G / q
-        dz = la.lu_solve(system.factor, rhs)
-        d_pressure = self._pressure_change(p, dz)
-        d_pressure[:, 1] += pressures[:, 1]
-        d_output = q * solution.responses @ d_pressure
-        d_output[:, 0] += solution.responses @ system.pressure
-        d_state = np.vstack([dz[n_b:n_b + 2], d_output])  # per unit q∞, q̂, n_z (its weight)
-        q_hat = flight.q_hat(terms.chord)
-        dq_hat_dnz = G * terms.chord / (2.0 * speed**2)
-        return {"speed": d_state[:, 0] * flight.density * speed + d_state[:, 1] * (-2.0 * q_hat / speed),
-                "density": d_state[:, 0] * 0.5 * speed**2, "nz": d_state[:, 2] + d_state[:, 1] * dq_hat_dnz}
+        return rhs
