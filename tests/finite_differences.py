@@ -30,3 +30,20 @@ def reference_derivative(problem, name: str, i: int, outputs, steps) -> tuple[di
         reference = differences[0]
         estimate = {o: np.abs(differences[0][o] - differences[1][o]) for o in outputs}
     return reference, estimate
+
+
+def assert_ply_totals(problem, output: str, wrt: dict) -> None:
+    """d ``output`` (a scalar) / d each ``wrt`` {ply input: its entries} in the problem's own mode against
+    :func:`reference_derivative` (thicknesses: relative steps 1e-3, 2e-3; angles: 0.5°, 1°, 2°, Richardson), to
+    1e-5 of the block's largest entry plus twice the differences' estimate; the model rerun at its design after."""
+    analytic = problem.compute_totals(of=[output], wrt=list(wrt))
+    for name, entries in wrt.items():
+        base = problem.get_val(name)
+        scale = np.abs(analytic[output, name]).max()
+        assert scale > 0, name
+        for i in entries:
+            steps = (0.5, 1.0, 2.0) if "angle" in name else tuple(h * abs(base.flat[i]) for h in (1e-3, 2e-3))
+            reference, estimate = reference_derivative(problem, name, i, [output], steps)
+            error = abs(analytic[output, name][0, i] - reference[output][0])
+            assert error <= 1e-5 * scale + 2 * estimate[output][0] + 1e-14, (name, i, error / scale)
+    problem.run_model()

@@ -3,9 +3,8 @@ the coarse G18's three wing-skin zones and one level flight point, the group's r
 own at the baseline laminates, and its totals by ply thicknesses and angles (CLT, then the adjoint of the
 whole-structure roll solve) match central differences of the whole model."""
 
-import numpy as np
 import pytest
-from finite_differences import reference_derivative
+from finite_differences import assert_ply_totals
 
 from aerotailor.aeroelastic.flight import FlightCondition
 from aerotailor.glider.tailoring import build_tailoring_data
@@ -48,16 +47,5 @@ def test_ratio_totals_against_finite_differences(problem) -> None:
     1e-5 of the block's largest entry plus twice the difference's error estimate."""
     p, data, _ = problem
     last = len(data.zone_names) - 1
-    wrt = {"g.zone0.ply_thickness": range(data.stackings[0].n_plies),
-           f"g.zone{last}.ply_angle": range(data.stackings[last].n_plies)}
-    analytic = p.compute_totals(of=[RATIO], wrt=list(wrt))
-    for name, entries in wrt.items():
-        base = p.get_val(name)
-        scale = np.abs(analytic[RATIO, name]).max()
-        assert scale > 0, name
-        for i in entries:
-            steps = (0.5, 1.0, 2.0) if "angle" in name else tuple(h * abs(base.flat[i]) for h in (1e-3, 2e-3))
-            reference, estimate = reference_derivative(p, name, i, [RATIO], steps)
-            error = abs(analytic[RATIO, name][0, i] - reference[RATIO][0])
-            assert error <= 1e-5 * scale + 2 * estimate[RATIO][0] + 1e-14, (name, i, error, scale)
-    p.run_model()
+    assert_ply_totals(p, RATIO, {"g.zone0.ply_thickness": range(data.stackings[0].n_plies),
+                                 f"g.zone{last}.ply_angle": range(data.stackings[last].n_plies)})

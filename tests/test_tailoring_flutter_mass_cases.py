@@ -7,7 +7,7 @@ the whole model."""
 import numpy as np
 import openmdao.api as om
 import pytest
-from finite_differences import reference_derivative
+from finite_differences import assert_ply_totals
 
 from aerotailor.aeroelastic.flight import FlightCondition
 
@@ -74,15 +74,4 @@ def test_the_maximum_cases_totals_against_finite_differences(problem) -> None:
     angles 0.5°, 1°, 2° with Richardson; tests/finite_differences.py), to 1e-5 of the block's largest entry plus
     twice the differences' error estimate."""
     p, _ = problem
-    wrt = {"g.zone0.ply_thickness": (1,), "g.zone2.ply_angle": (0,)}
-    analytic = p.compute_totals(of=[KS_MAXIMUM], wrt=list(wrt))
-    for name, entries in wrt.items():
-        base = p.get_val(name)
-        scale = np.abs(analytic[KS_MAXIMUM, name]).max()
-        assert scale > 0, name
-        for i in entries:
-            steps = (0.5, 1.0, 2.0) if "angle" in name else tuple(h * abs(base.flat[i]) for h in (1e-3, 2e-3))
-            reference, estimate = reference_derivative(p, name, i, [KS_MAXIMUM], steps)
-            error = abs(analytic[KS_MAXIMUM, name][0, i] - reference[KS_MAXIMUM][0])
-            assert error <= 1e-5 * scale + 2 * estimate[KS_MAXIMUM][0] + 1e-14, (name, i, error / scale)
-    p.run_model()
+    assert_ply_totals(p, KS_MAXIMUM, {"g.zone0.ply_thickness": (1,), "g.zone2.ply_angle": (0,)})
