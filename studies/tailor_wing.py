@@ -259,14 +259,18 @@ def _deformations(data) -> list[str]:
     return ["deformation"] + [f"deformation_{case.name}" for case in data.mass_cases]
 
 
+def _exceeded(constraints: dict) -> list[str]:
+    """The constraints whose value lies beyond their limit by more than ACTIVE of its scale."""
+    return [name for name, c in constraints.items() if c["value"] > c["limit"] + ACTIVE * max(abs(c["limit"]), 1.0)]
+
+
 def _state(problem, data, names, n_level, constraints) -> dict:
     return {"objective": float(problem.get_val("g.mass.structural_mass", units="kg")[0]),
             "objective_name": "wing mass: skin laminates and spar caps (kg)",
             "cap_mass_kg": float(data.caps.area @ problem.get_val("g.caps.mass_per_area", units="kg/m**2")),
             "cap_thickness_mm": problem.get_val("g.caps.thickness", units="mm").tolist(),
             "active": sorted(name for name, c in constraints.items() if c["active"]),
-            "feasible": bool(all(c["value"] <= c["limit"] + ACTIVE * max(abs(c["limit"]), 1.0)
-                                 for c in constraints.values())),
+            "feasible": not _exceeded(constraints),
             "constraints": constraints,
             "points": names, "tip_deflection_mm": problem.get_val("g.deformation.tip_deflection", units="mm").tolist(),
             "twist86_deg": problem.get_val("g.deformation.twist86", units="deg").tolist(),
@@ -634,6 +638,10 @@ def main() -> None:
     print(f"wing mass {baseline['objective']:.3f} kg -> {run.final['objective']:.3f} kg (final.toml "
           f"{rounded_state['objective']:.3f} kg), feasible {run.final['feasible']} ({optimizer['message']}), "
           f"{len(passes)} passes, {runtime:.0f} s; wrote {args.out / 'results.json'}")
+    if not rounded_state["feasible"]:  # the rounded design's own re-analysis: said, not left to results.json
+        over = _exceeded(rounded_state["constraints"])
+        print(f"final.toml (plies rounded up, angles repaired) exceeds the study's limits in {', '.join(over)} "
+              "(results.json final_toml); aerotailor check --config final.toml says by how much")
 
 
 def _figure(out: Path, history: list) -> None:
