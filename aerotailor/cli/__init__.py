@@ -8,6 +8,7 @@ import gc
 import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
+from contextvars import ContextVar
 from importlib import import_module
 from pathlib import Path
 
@@ -21,7 +22,7 @@ GC_THRESHOLD = 10_000  # container allocations between the cyclic collector's yo
 # default): a command allocates hundreds of thousands (cards, matplotlib artists), little of it cyclic garbage
 
 
-_frozen = False  # a command runs with its modules frozen (gc.freeze), unfrozen at its end
+_FREEZING: ContextVar[bool] = ContextVar("freezing", default=False)  # within a command that froze its modules
 
 
 @contextmanager
@@ -33,7 +34,7 @@ def paused_collector() -> Iterator[None]:
     try:
         yield
     finally:
-        if _frozen:
+        if _FREEZING.get():
             gc.freeze()
         if enabled:
             gc.enable()
@@ -45,10 +46,9 @@ def _command(name: str):
     out of its passes while the command runs (:func:`paused_collector`; a full pass would scan them all again),
     and the collector is as it was afterwards (for callers of :func:`main` in one process, e.g. the tests)."""
     def run(args: argparse.Namespace) -> None:
-        global _frozen
         threshold = gc.get_threshold()
-        _frozen = gc.get_freeze_count() == 0  # (a caller's own frozen objects are left as they are)
-        frozen = _frozen
+        frozen = gc.get_freeze_count() == 0  # (a caller's own frozen objects are left as they are)
+        freezing = _FREEZING.set(frozen)
         try:
             with paused_collector():
                 module = import_module(f"aerotailor.cli.{name}")
@@ -57,7 +57,7 @@ def _command(name: str):
         finally:
             if frozen:
                 gc.unfreeze()
-            _frozen = False
+            _FREEZING.reset(freezing)
             gc.set_threshold(*threshold)
     return run
 
