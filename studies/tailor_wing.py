@@ -171,16 +171,18 @@ def _constraints(problem, data, n_level: int, limits, elevator: tuple[float, flo
     if effectiveness:  # ratio ≥ its minimum, as −ratio ≤ −minimum
         entry("roll_rate_ratio_negated", -problem.get_val("g.effectiveness.roll_rate_ratio")[0],
               -limits.roll_rate_ratio_min, limits.roll_rate_ratio_min)
-    others = [case.name for case in data.mass_cases]
+    group = problem.model.g  # the other mass cases' flutter chains the problem holds, fixed and free
+    free = group.options["free"]
+    free_cases = tuple(free.cases) if free is not None and free.stability is not None else ()
     if stability:
         entry("flutter_ks", problem.get_val("g.flutter.ks")[0], 0.0, 1.0)
-        for case in others:
+        for case in group.options["stability_cases"]:
             entry(f"flutter_{case}_ks", problem.get_val(f"g.flutter_{case}.ks")[0], 0.0, 1.0)
         entry("divergence_margin", problem.get_val("g.divergence.margin")[0], 0.0, 1.0)
     if "free" in _controls(skip):
         if stability:
             entry("flutter_free_ks", problem.get_val("g.flutter_free.ks")[0], 0.0, 1.0)
-            for case in others:
+            for case in free_cases:
                 entry(f"flutter_free_{case}_ks", problem.get_val(f"g.flutter_free_{case}.ks")[0], 0.0, 1.0)
         if effectiveness:
             entry("roll_rate_ratio_free_negated", -problem.get_val("g.effectiveness_free.roll_rate_ratio")[0],
@@ -638,8 +640,8 @@ def main() -> None:
     print(f"wing mass {baseline['objective']:.3f} kg -> {run.final['objective']:.3f} kg (final.toml "
           f"{rounded_state['objective']:.3f} kg), feasible {run.final['feasible']} ({optimizer['message']}), "
           f"{len(passes)} passes, {runtime:.0f} s; wrote {args.out / 'results.json'}")
-    if not rounded_state["feasible"]:  # the rounded design's own re-analysis: said, not left to results.json
-        over = _exceeded(rounded_state["constraints"])
+    over = _exceeded(rounded_state["constraints"])  # the rounded design's own re-analysis: said, not left to
+    if over:  # results.json alone
         print(f"final.toml (plies rounded up, angles repaired) exceeds the study's limits in {', '.join(over)} "
               "(results.json final_toml); aerotailor check --config final.toml says by how much")
 
